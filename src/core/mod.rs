@@ -1,0 +1,1 @@
+//! The math: plant, controllers, metrics. No FFI, no logging, no I/O.

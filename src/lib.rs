@@ -1,0 +1,7 @@
+//! quadfmu: the PPASMC quadrotor flight controller of Li et al. (2026), its ASMC and APID
+//! baselines and the 6-DOF plant with input saturation, as plain Rust (`core`) and as FMI 2.0
+//! Co-Simulation FMUs (`fmi`, the only module with `extern "C"` and `unsafe`).
+#![deny(unsafe_op_in_unsafe_fn)]
+
+pub mod core;
+pub mod fmi;
