@@ -1,1 +1,20 @@
-//! The math: plant, controllers, metrics. No FFI, no logging, no I/O.
+//! The math: plant, controllers, metrics and the paper's scenario. Plain Rust and nalgebra:
+//! no FFI, no logging, no I/O.
+
+pub mod apid;
+pub mod asmc;
+pub mod cascade;
+pub mod controller;
+pub mod disturbance;
+pub mod error;
+pub mod metrics;
+pub mod plant;
+pub mod ppasmc;
+pub mod reference;
+pub mod scenario;
+pub mod types;
+
+pub use controller::{ControlOutput, Controller, ControllerKind};
+pub use error::ParamError;
+pub use plant::{Plant, PlantParams};
+pub use types::{Command, QuadState, ReferenceSample, Saturation};

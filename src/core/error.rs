@@ -1,0 +1,82 @@
+//! Parameter validation errors shared by the plant and the controllers.
+
+use std::fmt;
+
+/// A parameter that is not physical or not finite. Carries the parameter's name.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParamError {
+    /// Name of the offending parameter, as in the paper (`m`, `rho_inf[2]`, `U1_min` ...).
+    pub name: String,
+    /// What is wrong with it.
+    pub reason: String,
+}
+
+impl ParamError {
+    pub fn new(name: impl Into<String>, reason: impl Into<String>) -> Self {
+        Self {
+            name: name.into(),
+            reason: reason.into(),
+        }
+    }
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "invalid parameter {}: {}", self.name, self.reason)
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+/// Checks collected in one place so every constructor words its errors the same way.
+pub(crate) struct Check;
+
+impl Check {
+    pub fn finite(name: &str, v: f64) -> Result<(), ParamError> {
+        if v.is_finite() {
+            Ok(())
+        } else {
+            Err(ParamError::new(name, format!("must be finite, got {v}")))
+        }
+    }
+    pub fn positive(name: &str, v: f64) -> Result<(), ParamError> {
+        Self::finite(name, v)?;
+        if v > 0.0 {
+            Ok(())
+        } else {
+            Err(ParamError::new(name, format!("must be > 0, got {v}")))
+        }
+    }
+    pub fn non_negative(name: &str, v: f64) -> Result<(), ParamError> {
+        Self::finite(name, v)?;
+        if v >= 0.0 {
+            Ok(())
+        } else {
+            Err(ParamError::new(name, format!("must be >= 0, got {v}")))
+        }
+    }
+    /// `lo < v < hi` (open interval).
+    pub fn open_interval(name: &str, v: f64, lo: f64, hi: f64) -> Result<(), ParamError> {
+        Self::finite(name, v)?;
+        if v > lo && v < hi {
+            Ok(())
+        } else {
+            Err(ParamError::new(
+                name,
+                format!("must lie in ({lo}, {hi}), got {v}"),
+            ))
+        }
+    }
+    pub fn ordered(name: &str, lo: f64, hi: f64) -> Result<(), ParamError> {
+        Self::finite(&format!("{name}_min"), lo)?;
+        Self::finite(&format!("{name}_max"), hi)?;
+        if lo < hi {
+            Ok(())
+        } else {
+            Err(ParamError::new(
+                name,
+                format!("lower limit {lo} must be below upper limit {hi}"),
+            ))
+        }
+    }
+}

@@ -1,0 +1,130 @@
+//! The paper's error indices, eqs. (37)–(38), and convergence times.
+
+use serde::{Deserialize, Serialize};
+
+/// RMSE of eq. (37) over the samples `e_k = y_k − y_d,k`.
+pub fn rmse(e: &[f64]) -> f64 {
+    if e.is_empty() {
+        return 0.0;
+    }
+    (e.iter().map(|v| v * v).sum::<f64>() / e.len() as f64).sqrt()
+}
+
+/// IAE of eq. (38), `∫|e| dt`, as the rectangle sum over samples spaced `dt` apart (the same
+/// samples as the RMSE).
+pub fn iae(e: &[f64], dt: f64) -> f64 {
+    e.iter().map(|v| v.abs()).sum::<f64>() * dt
+}
+
+/// The first sample time after which |e| stays within `band` to the end; `None` if the last
+/// sample is outside it.
+pub fn convergence_time(t: &[f64], e: &[f64], band: f64) -> Option<f64> {
+    let last_out = e.iter().rposition(|v| v.abs() > band);
+    match last_out {
+        None => t.first().copied(),
+        Some(k) if k + 1 < t.len() => Some(t[k + 1]),
+        Some(_) => None,
+    }
+}
+
+/// The axes of Tables 1–2.
+pub const TABLE_AXES: [&str; 4] = ["x", "y", "z", "psi"];
+
+/// RMSE and IAE per axis of Tables 1–2 (x, y, z, ψ) and their averages, as the paper reports.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TableMetrics {
+    /// RMSE of x, y, z (m) and ψ (rad).
+    pub rmse: [f64; 4],
+    /// IAE of x, y, z (m·s) and ψ (rad·s).
+    pub iae: [f64; 4],
+    pub rmse_avg: f64,
+    pub iae_avg: f64,
+}
+
+impl TableMetrics {
+    /// From the error series of x, y, z, ψ sampled every `dt`.
+    pub fn from_errors(errors: [&[f64]; 4], dt: f64) -> Self {
+        let rmse = errors.map(rmse);
+        let iae = errors.map(|e| iae(e, dt));
+        Self {
+            rmse,
+            iae,
+            rmse_avg: rmse.iter().sum::<f64>() / 4.0,
+            iae_avg: iae.iter().sum::<f64>() / 4.0,
+        }
+    }
+}
+
+/// Tables 1–2 of the paper, for comparison.
+pub mod paper {
+    use super::TableMetrics;
+    use crate::core::ControllerKind;
+
+    /// The paper's figures for a controller (Table 1: RMSE, Table 2: IAE).
+    pub fn table(kind: ControllerKind) -> TableMetrics {
+        let (rmse, rmse_avg, iae, iae_avg) = match kind {
+            ControllerKind::Ppasmc => (
+                [0.1507, 0.0957, 0.1284, 0.0729],
+                0.1119,
+                [0.4772, 0.2874, 0.3977, 0.1707],
+                0.3332,
+            ),
+            ControllerKind::Asmc => (
+                [0.1885, 0.1082, 0.1508, 0.1017],
+                0.1373,
+                [0.7394, 0.4002, 0.5697, 0.3206],
+                0.5075,
+            ),
+            ControllerKind::Apid => (
+                [0.1799, 0.1002, 0.1449, 0.0887],
+                0.1284,
+                [0.6599, 0.3295, 0.5095, 0.2381],
+                0.4343,
+            ),
+        };
+        TableMetrics {
+            rmse,
+            iae,
+            rmse_avg,
+            iae_avg,
+        }
+    }
+
+    /// Convergence times stated in section 4: (position, attitude), s.
+    pub fn convergence(kind: ControllerKind) -> (f64, f64) {
+        match kind {
+            ControllerKind::Ppasmc => (1.5, 1.0),
+            ControllerKind::Asmc => (2.5, 3.0),
+            ControllerKind::Apid => (2.0, 2.5),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rmse_and_iae_of_known_series() {
+        assert_eq!(rmse(&[3.0, -4.0]), (12.5f64).sqrt());
+        assert_eq!(iae(&[1.0, -2.0, 3.0], 0.5), 3.0);
+        assert_eq!(rmse(&[]), 0.0);
+    }
+
+    #[test]
+    fn convergence_time_is_the_last_exit_from_the_band() {
+        let t = [0.0, 1.0, 2.0, 3.0, 4.0];
+        assert_eq!(convergence_time(&t, &[1.0, 0.0, 1.0, 0.0, 0.0], 0.5), Some(3.0));
+        assert_eq!(convergence_time(&t, &[0.0; 5], 0.5), Some(0.0));
+        assert_eq!(convergence_time(&t, &[0.0, 0.0, 0.0, 0.0, 1.0], 0.5), None);
+    }
+
+    #[test]
+    fn paper_averages_are_the_means_of_the_tables() {
+        for k in crate::core::ControllerKind::ALL {
+            let m = paper::table(k);
+            assert!((m.rmse.iter().sum::<f64>() / 4.0 - m.rmse_avg).abs() < 1e-4);
+            assert!((m.iae.iter().sum::<f64>() / 4.0 - m.iae_avg).abs() < 1e-4);
+        }
+    }
+}

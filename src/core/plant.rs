@@ -1,0 +1,311 @@
+//! The 6-DOF quadrotor of section 2, eqs. (1)–(3), with `sat()` on every input (eq. (2)) and the
+//! section-4 disturbance. Fixed-step RK4 with internal substeps; inputs held over a step.
+
+use super::disturbance::Disturbance;
+use super::error::{Check, ParamError};
+use super::types::{Command, QuadState, Saturation};
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// Physical parameters of section 4 and the plant's numerical settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PlantParams {
+    /// Mass m, kg.
+    pub m: f64,
+    /// Gravitational acceleration g, m/s².
+    pub g: f64,
+    /// Moments of inertia `[I_x, I_y, I_z]`, kg·m².
+    pub inertia: [f64; 3],
+    /// Input limits of eq. (2).
+    pub saturation: Saturation,
+    /// The section-4 disturbance.
+    pub disturbance: Disturbance,
+    /// Largest internal RK4 step, s; a step of length h is split into ⌈h / max_substep⌉ equal
+    /// substeps.
+    pub max_substep: f64,
+}
+
+impl Default for PlantParams {
+    /// Section 4: m = 2 kg, g = 9.8 m/s², I_x = I_y = 0.002, I_z = 0.004 kg·m², the physical
+    /// saturation limits (see [`Saturation::PHYSICAL`]), disturbance on, RK4 at 0.1 ms.
+    fn default() -> Self {
+        Self {
+            m: 2.0,
+            g: 9.8,
+            inertia: [0.002, 0.002, 0.004],
+            saturation: Saturation::PHYSICAL,
+            disturbance: Disturbance::default(),
+            max_substep: 1e-4,
+        }
+    }
+}
+
+impl PlantParams {
+    pub fn validate(&self) -> Result<(), ParamError> {
+        Check::positive("m", self.m)?;
+        Check::positive("g", self.g)?;
+        for (name, v) in ["I_x", "I_y", "I_z"].iter().zip(self.inertia) {
+            Check::positive(name, v)?;
+        }
+        self.saturation.validate()?;
+        Check::finite("disturbance_scale", self.disturbance.scale)?;
+        Check::positive("max_substep", self.max_substep)
+    }
+}
+
+/// Why a plant step was refused or stopped.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PlantError {
+    /// A command was NaN or infinite.
+    NonFiniteInput(&'static str, f64),
+    /// The step length was not a positive finite number.
+    BadStep(f64),
+    /// The state left the region where the model means anything (non-finite or beyond
+    /// [`Plant::SANE_LIMIT`]); the state before the step is kept.
+    LeftSaneRegion { t: f64, state: Box<QuadState> },
+}
+
+impl fmt::Display for PlantError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PlantError::NonFiniteInput(n, v) => write!(f, "input {n} is not finite ({v})"),
+            PlantError::BadStep(h) => write!(f, "step size must be positive and finite, got {h}"),
+            PlantError::LeftSaneRegion { t, state } => write!(
+                f,
+                "vehicle state left the sane region at t = {t:.4} s (position {:?} m, attitude {:?} rad, velocity {:?} m/s, rates {:?} rad/s)",
+                state.pos.as_slice(),
+                state.att.as_slice(),
+                state.vel.as_slice(),
+                state.rate.as_slice()
+            ),
+        }
+    }
+}
+
+impl std::error::Error for PlantError {}
+
+/// The quadrotor: its parameters, state and what it applied during the last step.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Plant {
+    params: PlantParams,
+    state: QuadState,
+    /// `sat(U)` applied over the last step (eq. (2)).
+    applied: Command,
+    /// The disturbance at the start of the last step (m/s² or rad/s²).
+    disturbance: f64,
+}
+
+impl Plant {
+    /// Beyond this magnitude (m, m/s, rad, rad/s) a state component is not a flight any more.
+    pub const SANE_LIMIT: f64 = 1e6;
+
+    pub fn new(params: PlantParams, initial: QuadState) -> Result<Self, ParamError> {
+        params.validate()?;
+        if !initial.is_finite() {
+            return Err(ParamError::new("initial state", "must be finite"));
+        }
+        Ok(Self {
+            params,
+            state: initial,
+            applied: Command::default(),
+            disturbance: params.disturbance.at(0.0),
+        })
+    }
+
+    pub fn params(&self) -> &PlantParams {
+        &self.params
+    }
+    pub fn state(&self) -> &QuadState {
+        &self.state
+    }
+    /// The saturated inputs `sat(U)` applied over the last step.
+    pub fn applied(&self) -> &Command {
+        &self.applied
+    }
+    /// The disturbance applied at the start of the last step (same on every axis).
+    pub fn disturbance(&self) -> f64 {
+        self.disturbance
+    }
+
+    /// Right-hand side of eq. (1) with the inputs already saturated.
+    pub fn derivative(&self, t: f64, s: &QuadState, u: &Command) -> QuadState {
+        let p = &self.params;
+        let d = p.disturbance.at(t);
+        let (sf, cf) = s.att.x.sin_cos();
+        let (st, ct) = s.att.y.sin_cos();
+        let (sp, cp) = s.att.z.sin_cos();
+        let [ix, iy, iz] = p.inertia;
+        let (dphi, dth, dpsi) = (s.rate.x, s.rate.y, s.rate.z);
+        let a = u.u1 / p.m;
+        QuadState {
+            pos: s.vel,
+            att: s.rate,
+            vel: Vector3::new(
+                a * (cf * st * cp + sf * sp) + d,
+                a * (cf * st * sp - sf * cp) + d,
+                a * cf * ct - p.g + d,
+            ),
+            rate: Vector3::new(
+                (iy - iz) / ix * dth * dpsi + u.u_phi / ix + d,
+                (iz - ix) / iy * dphi * dpsi + u.u_theta / iy + d,
+                (ix - iy) / iz * dphi * dth + u.u_psi / iz + d,
+            ),
+        }
+    }
+
+    /// Advances from `t` to `t + h` with `cmd` held (and saturated by eq. (2)).
+    pub fn step(&mut self, t: f64, h: f64, cmd: &Command) -> Result<(), PlantError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(PlantError::BadStep(h));
+        }
+        for (name, v) in ["U1", "U_phi", "U_theta", "U_psi"]
+            .iter()
+            .zip(cmd.to_array())
+        {
+            if !v.is_finite() {
+                return Err(PlantError::NonFiniteInput(name, v));
+            }
+        }
+        let u = self.params.saturation.apply(cmd);
+        let n = (h / self.params.max_substep).ceil().max(1.0) as usize;
+        let dt = h / n as f64;
+        let mut s = self.state;
+        for k in 0..n {
+            s = self.rk4(t + k as f64 * dt, dt, &s, &u);
+        }
+        let sane = s
+            .to_array()
+            .iter()
+            .all(|v| v.is_finite() && v.abs() <= Self::SANE_LIMIT);
+        if !sane {
+            return Err(PlantError::LeftSaneRegion {
+                t: t + h,
+                state: Box::new(s),
+            });
+        }
+        self.applied = u;
+        self.disturbance = self.params.disturbance.at(t);
+        self.state = s;
+        Ok(())
+    }
+
+    fn rk4(&self, t: f64, dt: f64, s: &QuadState, u: &Command) -> QuadState {
+        let add = |a: &QuadState, k: &QuadState, c: f64| QuadState {
+            pos: a.pos + k.pos * c,
+            att: a.att + k.att * c,
+            vel: a.vel + k.vel * c,
+            rate: a.rate + k.rate * c,
+        };
+        let k1 = self.derivative(t, s, u);
+        let k2 = self.derivative(t + 0.5 * dt, &add(s, &k1, 0.5 * dt), u);
+        let k3 = self.derivative(t + 0.5 * dt, &add(s, &k2, 0.5 * dt), u);
+        let k4 = self.derivative(t + dt, &add(s, &k3, dt), u);
+        QuadState {
+            pos: s.pos + (k1.pos + 2.0 * k2.pos + 2.0 * k3.pos + k4.pos) * (dt / 6.0),
+            att: s.att + (k1.att + 2.0 * k2.att + 2.0 * k3.att + k4.att) * (dt / 6.0),
+            vel: s.vel + (k1.vel + 2.0 * k2.vel + 2.0 * k3.vel + k4.vel) * (dt / 6.0),
+            rate: s.rate + (k1.rate + 2.0 * k2.rate + 2.0 * k3.rate + k4.rate) * (dt / 6.0),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn no_disturbance() -> PlantParams {
+        PlantParams {
+            disturbance: Disturbance {
+                enabled: false,
+                scale: 1.0,
+            },
+            ..PlantParams::default()
+        }
+    }
+
+    #[test]
+    fn hover_equilibrium_at_mg() {
+        let p = no_disturbance();
+        let mut plant = Plant::new(p, QuadState::default()).unwrap();
+        let hover = Command {
+            u1: p.m * p.g,
+            ..Command::default()
+        };
+        for k in 0..1000 {
+            plant.step(k as f64 * 1e-3, 1e-3, &hover).unwrap();
+        }
+        assert!(plant.state().to_array().iter().all(|v| v.abs() < 1e-12));
+    }
+
+    #[test]
+    fn free_fall_at_zero_thrust() {
+        let p = no_disturbance();
+        let mut plant = Plant::new(p, QuadState::default()).unwrap();
+        let t_end = 1.0;
+        for k in 0..100 {
+            plant.step(k as f64 * 0.01, 0.01, &Command::default()).unwrap();
+        }
+        let s = plant.state();
+        assert!((s.pos.z + 0.5 * p.g * t_end * t_end).abs() < 1e-10);
+        assert!((s.vel.z + p.g * t_end).abs() < 1e-10);
+    }
+
+    #[test]
+    fn inputs_are_saturated_and_reported() {
+        let mut plant = Plant::new(no_disturbance(), QuadState::default()).unwrap();
+        let cmd = Command {
+            u1: 100.0,
+            u_phi: -5.0,
+            u_theta: 0.5,
+            u_psi: 3.0,
+        };
+        plant.step(0.0, 1e-3, &cmd).unwrap();
+        assert_eq!(plant.applied().to_array(), [40.0, -2.0, 0.5, 2.0]);
+    }
+
+    #[test]
+    fn invalid_parameters_are_rejected() {
+        let bad = |f: fn(&mut PlantParams)| {
+            let mut p = PlantParams::default();
+            f(&mut p);
+            Plant::new(p, QuadState::default()).unwrap_err()
+        };
+        assert_eq!(bad(|p| p.m = 0.0).name, "m");
+        assert_eq!(bad(|p| p.m = f64::NAN).name, "m");
+        assert_eq!(bad(|p| p.inertia[1] = -1.0).name, "I_y");
+        assert_eq!(bad(|p| p.saturation.u1 = [5.0, 1.0]).name, "U1");
+        assert_eq!(bad(|p| p.saturation.u_psi = [0.0, 0.0]).name, "U_psi");
+        assert_eq!(bad(|p| p.max_substep = 0.0).name, "max_substep");
+        assert_eq!(bad(|p| p.disturbance.scale = f64::INFINITY).name, "disturbance_scale");
+    }
+
+    #[test]
+    fn non_finite_input_and_bad_step_are_refused() {
+        let mut plant = Plant::new(no_disturbance(), QuadState::default()).unwrap();
+        let before = plant.clone();
+        let nan = Command {
+            u1: f64::NAN,
+            ..Command::default()
+        };
+        assert!(matches!(
+            plant.step(0.0, 1e-3, &nan),
+            Err(PlantError::NonFiniteInput("U1", _))
+        ));
+        assert!(matches!(
+            plant.step(0.0, 0.0, &Command::default()),
+            Err(PlantError::BadStep(_))
+        ));
+        assert_eq!(plant, before);
+    }
+
+    #[test]
+    fn leaving_the_sane_region_is_an_error_not_nan() {
+        let mut s = QuadState::default();
+        s.vel.x = 0.99 * Plant::SANE_LIMIT;
+        let mut plant = Plant::new(no_disturbance(), s).unwrap();
+        let r = plant.step(0.0, 1.0, &Command::default());
+        assert!(matches!(r, Err(PlantError::LeftSaneRegion { .. })));
+        assert_eq!(plant.state(), &s);
+    }
+}

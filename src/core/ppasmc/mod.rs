@@ -1,0 +1,346 @@
+//! PPASMC: the adaptive prescribed-performance non-singular fast terminal backstepping
+//! sliding-mode controller of section 3, one scalar channel per axis (x, y, z, φ, θ, ψ), with
+//! the outer position loop feeding the inner attitude loop through eq. (4).
+
+pub mod envelope;
+pub mod observer;
+pub mod offset;
+pub mod reaching_law;
+pub mod surface;
+pub mod transform;
+
+use crate::core::cascade::{self, AttitudeFilters, LoopParams};
+use crate::core::controller::{ControlOutput, Controller, ControllerKind};
+use crate::core::error::{Check, ParamError};
+use crate::core::types::{QuadState, ReferenceSample};
+use envelope::CompensationDenominator;
+use nalgebra::Vector6;
+use observer::{RbfInput, RbfParams, RbfState, MAX_NODES};
+use reaching_law::ReachingLaw;
+use serde::{Deserialize, Serialize};
+use surface::Surface;
+
+/// What Δu of eq. (19) means on the position channels (see docs/paper-notes.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum AntiWindupInput {
+    /// As printed, eq. (3): `sat(U_x) = sat(U1)(cφ sθ cψ + sφ sψ)` with the *measured*
+    /// attitude, minus U_xd. Attitude lag counts as saturation.
+    Eq3MeasuredAttitude,
+    /// Only the thrust saturation: `(sat(U1)/U1 − 1) U_xd`.
+    ThrustSaturationOnly,
+}
+
+/// Every gain of section 4 and the choices the paper leaves open. Axis order x, y, z, φ, θ, ψ.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PpasmcParams {
+    pub loop_params: LoopParams,
+    /// ρ0 of eq. (8): envelope half-width at t = 0; m and rad.
+    pub rho_0: [f64; 6],
+    /// ρ∞ of eq. (8): steady envelope half-width; m and rad.
+    pub rho_inf: [f64; 6],
+    /// η of eq. (24), 1/s.
+    pub eta: [f64; 6],
+    /// T_s of eq. (7) on the position channels, s (not given by the paper).
+    pub t_s_position: f64,
+    /// T_s of eq. (7) on the attitude channels, s (not given by the paper).
+    pub t_s_attitude: f64,
+    /// k_ξ of eq. (19), 1/s.
+    pub k_xi: f64,
+    /// C1 of eq. (9), 1/s.
+    pub c_1: f64,
+    /// C2 of eq. (10) (not given by the paper).
+    pub c_2: f64,
+    /// Denominator of eqs. (9)–(10).
+    pub compensation: CompensationDenominator,
+    pub surface: Surface,
+    pub reaching_law: ReachingLaw,
+    pub rbf: RbfParams,
+    pub anti_windup_input: AntiWindupInput,
+}
+
+impl Default for PpasmcParams {
+    fn default() -> Self {
+        Self {
+            loop_params: LoopParams::default(),
+            rho_0: [1.0, 0.6, 0.6, 0.2, 0.6, 0.6],
+            rho_inf: [0.05, 0.05, 0.05, 0.02, 0.02, 0.02],
+            eta: [2.0, 2.0, 2.0, 1.0, 1.0, 10.0],
+            t_s_position: 1.5,
+            t_s_attitude: 1.0,
+            k_xi: 1.0,
+            c_1: 0.5,
+            c_2: 1.0,
+            compensation: CompensationDenominator::Symmetric,
+            surface: Surface::default(),
+            reaching_law: ReachingLaw::default(),
+            rbf: RbfParams::default(),
+            anti_windup_input: AntiWindupInput::Eq3MeasuredAttitude,
+        }
+    }
+}
+
+const AXES: [&str; 6] = ["x", "y", "z", "phi", "theta", "psi"];
+
+impl PpasmcParams {
+    pub fn validate(&self) -> Result<(), ParamError> {
+        self.loop_params.validate()?;
+        for i in 0..6 {
+            let a = AXES[i];
+            Check::positive(&format!("rho_inf_{a}"), self.rho_inf[i])?;
+            Check::finite(&format!("rho_0_{a}"), self.rho_0[i])?;
+            if self.rho_0[i] <= self.rho_inf[i] {
+                return Err(ParamError::new(
+                    format!("rho_0_{a}"),
+                    format!(
+                        "must exceed rho_inf_{a} = {} (eq. (8)), got {}",
+                        self.rho_inf[i], self.rho_0[i]
+                    ),
+                ));
+            }
+            Check::positive(&format!("eta_{a}"), self.eta[i])?;
+        }
+        Check::positive("T_s_position", self.t_s_position)?;
+        Check::positive("T_s_attitude", self.t_s_attitude)?;
+        Check::positive("k_xi", self.k_xi)?;
+        Check::positive("C_1", self.c_1)?;
+        Check::positive("C_2", self.c_2)?;
+        self.surface.validate()?;
+        self.reaching_law.validate()?;
+        self.rbf.validate()
+    }
+}
+
+/// Internal states of one channel.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+struct ChannelState {
+    /// ρ_c of eq. (9).
+    rho_c: f64,
+    /// ξ of eq. (19), in units of the channel's input (N or N·m) times s.
+    xi: f64,
+    rbf: RbfState,
+}
+
+/// Captured at the first sample: the time origin of β(t) and e1(0) of eq. (6).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct Start {
+    t0: f64,
+    e1_0: [f64; 6],
+}
+
+/// The PPASMC controller: parameters and internal states.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Ppasmc {
+    params: PpasmcParams,
+    start: Option<Start>,
+    channels: [ChannelState; 6],
+    /// Command filters for φ_d and θ_d.
+    filters: AttitudeFilters,
+}
+
+/// Everything one channel computes at a sample.
+#[derive(Debug, Clone, Copy)]
+struct ChannelEval {
+    u: f64,
+    e1: f64,
+    s: f64,
+    d_hat: f64,
+    lower: f64,
+    upper: f64,
+    violated: bool,
+    d_rho_c: f64,
+    d_rbf: RbfState,
+}
+
+/// A whole sample: the output and every state derivative.
+struct Eval {
+    out: ControlOutput,
+    e1_0: [f64; 6],
+    raw_attitude: [f64; 2],
+    channels: [ChannelEval; 6],
+    d_xi: [f64; 6],
+}
+
+/// The desired value of one axis and its first two derivatives.
+type Desired = [f64; 3];
+
+impl Ppasmc {
+    pub fn new(params: PpasmcParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(Self {
+            params,
+            start: None,
+            channels: [ChannelState::default(); 6],
+            filters: AttitudeFilters::default(),
+        })
+    }
+
+    pub fn params(&self) -> &PpasmcParams {
+        &self.params
+    }
+
+    /// One channel: eqs. (6)–(18), (20)–(21), (24)–(26) and the control law (30).
+    #[allow(clippy::too_many_arguments)]
+    fn channel(
+        &self,
+        i: usize,
+        tau: f64,
+        x1: f64,
+        x2: f64,
+        desired: Desired,
+        e1_0: f64,
+        f: f64,
+        g: f64,
+    ) -> ChannelEval {
+        let p = &self.params;
+        let st = &self.channels[i];
+        let t_s = if i < 3 {
+            p.t_s_position
+        } else {
+            p.t_s_attitude
+        };
+        let e1 = x1 - desired[0];
+        let de1 = x2 - desired[1];
+        let beta = offset::beta(tau, t_s);
+        // Eq. (6) and its derivative.
+        let e_n = e1 - e1_0 * beta[0];
+        let de_n = de1 - e1_0 * beta[1];
+        // Eqs. (8)–(10): ρ̇_c needs b, and ρ_c1 the nominal envelope rate.
+        let [rho, d_rho_nom, dd_rho_nom] = envelope::rho(p.rho_0[i], p.rho_inf[i], beta, st.rho_c);
+        let b = (e_n / rho).clamp(-transform::B_MAX, transform::B_MAX);
+        let rc1 = envelope::rho_c1(p.c_2, b, e_n, de_n, d_rho_nom, p.compensation);
+        let d_rho_c = envelope::rho_c_dot(p.c_1, b, st.rho_c, rc1, p.compensation);
+        // Eqs. (11), (13), (14); ρ̈_c is taken as 0 (docs/paper-notes.md).
+        let tr = transform::transform(e_n, de_n, [rho, d_rho_nom + d_rho_c, dd_rho_nom]);
+        let eta = p.eta[i];
+        // Eq. (24) and the surface (25).
+        let e2 = de_n - tr.c + eta * tr.e_rho;
+        let sf = &p.surface;
+        let gamma = sf.gamma(tr.e_rho);
+        let d_gamma = sf.gamma_slope(tr.e_rho) * tr.de_rho;
+        let s = gamma + e2 + sf.k_s4 * st.xi;
+        // Observer (15)–(18).
+        let xr = match p.rbf.input {
+            RbfInput::TrackingError => [e1, de1],
+            RbfInput::TransformedError => [tr.e_rho, tr.de_rho],
+        };
+        let h: [f64; MAX_NODES] = p.rbf.hidden(xr);
+        let d_hat = st.rbf.estimate(&p.rbf, &h, s);
+        let d_rbf = st.rbf.derivative(&p.rbf, &h, s);
+        // Control law (30).
+        let s1_dot = p.reaching_law.s1_dot(s);
+        let u = (-tr.a * tr.e_rho - d_gamma - f - d_hat
+            + desired[2]
+            + e1_0 * beta[2]
+            + tr.dc
+            - eta * tr.de_rho
+            + sf.k_s4 * p.k_xi * st.xi
+            + s1_dot)
+            / g;
+        ChannelEval {
+            u,
+            e1,
+            s,
+            d_hat,
+            lower: e1_0 * beta[0] - rho,
+            upper: e1_0 * beta[0] + rho,
+            violated: tr.violated,
+            d_rho_c,
+            d_rbf,
+        }
+    }
+
+    fn evaluate(&self, t: f64, x: &QuadState, r: &ReferenceSample) -> Eval {
+        let p = &self.params;
+        let lp = &p.loop_params;
+        let g = lp.g_diag();
+        let f = lp.drift(x);
+        let (x1, x2) = (x.x1(), x.x2());
+        let tau = self.start.map_or(0.0, |s| t - s.t0);
+        let mut e1_0 = self.start.map_or([0.0; 6], |s| s.e1_0);
+        let mut ch: [Option<ChannelEval>; 6] = [None; 6];
+        let cas = cascade::cascade(lp, &self.filters, r, |i, desired| {
+            if self.start.is_none() {
+                e1_0[i] = x1[i] - desired[0];
+            }
+            let c = self.channel(i, tau, x1[i], x2[i], desired, e1_0[i], f[i], g[i]);
+            ch[i] = Some(c);
+            c.u
+        });
+        let ch = ch.map(|c| c.expect("the cascade evaluates every channel"));
+        let command = cas.command;
+        let u_pos = cas.u_pos;
+
+        // Anti-windup auxiliary system (19): Δu = u_sat − u_d.
+        let applied = lp.saturation.apply(&command);
+        let du_pos = match p.anti_windup_input {
+            AntiWindupInput::Eq3MeasuredAttitude => {
+                cascade::applied_force(applied.u1, &x.att) - u_pos
+            }
+            AntiWindupInput::ThrustSaturationOnly => {
+                let ratio = if command.u1 > 0.0 {
+                    applied.u1 / command.u1
+                } else {
+                    0.0
+                };
+                u_pos * (ratio - 1.0)
+            }
+        };
+        let du = Vector6::new(
+            du_pos.x,
+            du_pos.y,
+            du_pos.z,
+            applied.u_phi - command.u_phi,
+            applied.u_theta - command.u_theta,
+            applied.u_psi - command.u_psi,
+        );
+        let d_xi = std::array::from_fn(|i| -p.k_xi * self.channels[i].xi + du[i]);
+
+        let out = ControlOutput {
+            command,
+            phi_d: cas.attitude.phi_d,
+            theta_d: cas.attitude.theta_d,
+            error: ch.map(|c| c.e1),
+            s: ch.map(|c| c.s),
+            d_hat: ch.map(|c| c.d_hat),
+            xi: std::array::from_fn(|i| self.channels[i].xi),
+            envelope_lower: ch.map(|c| c.lower),
+            envelope_upper: ch.map(|c| c.upper),
+            rho_c: std::array::from_fn(|i| self.channels[i].rho_c),
+            saturated: cascade::saturated(&lp.saturation, &command),
+            envelope_violation: ch.iter().any(|c| c.violated),
+            uz_floored: cas.attitude.uz_floored,
+        };
+        Eval {
+            out,
+            e1_0,
+            raw_attitude: [cas.attitude.phi_d, cas.attitude.theta_d],
+            channels: ch,
+            d_xi,
+        }
+    }
+}
+
+impl Controller for Ppasmc {
+    fn output(&self, t: f64, x: &QuadState, r: &ReferenceSample) -> ControlOutput {
+        self.evaluate(t, x, r).out
+    }
+
+    fn advance(&mut self, t: f64, h: f64, x: &QuadState, r: &ReferenceSample) {
+        let ev = self.evaluate(t, x, r);
+        if self.start.is_none() {
+            self.start = Some(Start { t0: t, e1_0: ev.e1_0 });
+        }
+        for (i, c) in ev.channels.iter().enumerate() {
+            let st = &mut self.channels[i];
+            st.rho_c += h * c.d_rho_c;
+            st.xi += h * ev.d_xi[i];
+            st.rbf.add_scaled(&c.d_rbf, h);
+        }
+        self.filters
+            .advance(&self.params.loop_params, ev.raw_attitude, h);
+    }
+
+    fn kind(&self) -> ControllerKind {
+        ControllerKind::Ppasmc
+    }
+}

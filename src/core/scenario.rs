@@ -1,0 +1,236 @@
+//! The paper's closed loop, run natively: reference → controller ← plant, sampled at the
+//! control step. The FMU runs follow exactly this sequence (see docs/fmus.md), so both give
+//! the same numbers.
+
+use super::controller::{ControlOutput, Controller};
+use super::metrics::{self, TableMetrics};
+use super::plant::{Plant, PlantParams};
+use super::reference::Helix;
+use super::types::{Command, QuadState, ReferenceSample, Saturation};
+use serde::{Deserialize, Serialize};
+
+/// One closed-loop experiment.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Scenario {
+    pub name: &'static str,
+    pub plant: PlantParams,
+    pub reference: Helix,
+    pub initial: QuadState,
+    /// Simulated time, s.
+    pub duration: f64,
+    /// Control (and communication) step, s.
+    pub control_step: f64,
+}
+
+/// The duration over which the paper's Tables 1–2 are reproduced (docs/paper-notes.md,
+/// "Duration"), s.
+pub const PAPER_DURATION: f64 = 10.0;
+/// Control step, s (the paper does not give one).
+pub const CONTROL_STEP: f64 = 1e-3;
+
+impl Scenario {
+    /// Section 4 with physical thrust limits U1 ∈ [0, 40] N: the comparison scenario.
+    pub fn comparison() -> Self {
+        Self {
+            name: "comparison",
+            plant: PlantParams::default(),
+            reference: Helix::default(),
+            initial: QuadState::default(),
+            duration: PAPER_DURATION,
+            control_step: CONTROL_STEP,
+        }
+    }
+
+    /// Section 4 with the printed limits U1 ∈ [−20, 20] N.
+    pub fn printed_limits() -> Self {
+        Self {
+            name: "printed_limits",
+            plant: PlantParams {
+                saturation: Saturation::PAPER_PRINTED,
+                ..PlantParams::default()
+            },
+            ..Self::comparison()
+        }
+    }
+
+    pub fn steps(&self) -> usize {
+        (self.duration / self.control_step).round() as usize
+    }
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Outcome {
+    /// Reached the end of the scenario.
+    Completed,
+    /// Stopped early: the controller produced a non-finite command or the plant left its sane
+    /// region.
+    Stopped { t: f64, reason: String },
+}
+
+/// Every sample of a run (sample k is taken at `t_k = k·h`, before the step from t_k).
+#[derive(Debug, Clone, Default)]
+pub struct Trace {
+    pub t: Vec<f64>,
+    pub state: Vec<QuadState>,
+    pub reference: Vec<ReferenceSample>,
+    pub output: Vec<ControlOutput>,
+    /// `sat(U)` applied over the step from t_k.
+    pub applied: Vec<Command>,
+    /// True disturbance at t_k (same on every axis).
+    pub disturbance: Vec<f64>,
+}
+
+impl Trace {
+    /// Tracking error of axis `i` (x, y, z, φ, θ, ψ) against the *reference*: position
+    /// against x_d, y_d, z_d; φ, θ against the raw eq. (4) commands; ψ against ψ_d.
+    pub fn error(&self, i: usize) -> Vec<f64> {
+        (0..self.t.len())
+            .map(|k| {
+                let (x, r, o) = (&self.state[k], &self.reference[k], &self.output[k]);
+                match i {
+                    0..=2 => x.pos[i] - r.pos[i],
+                    3 => x.att.x - o.phi_d,
+                    4 => x.att.y - o.theta_d,
+                    _ => x.att.z - r.psi[0],
+                }
+            })
+            .collect()
+    }
+
+    /// Tables 1–2 metrics over the samples with t < `until`.
+    pub fn table_metrics(&self, until: f64, dt: f64) -> TableMetrics {
+        let n = self.t.iter().take_while(|&&t| t < until - 1e-12).count();
+        let e: Vec<Vec<f64>> = [0, 1, 2, 5].iter().map(|&i| self.error(i)[..n].to_vec()).collect();
+        TableMetrics::from_errors([&e[0], &e[1], &e[2], &e[3]], dt)
+    }
+}
+
+/// Result of a run.
+#[derive(Debug, Clone)]
+pub struct Run {
+    pub trace: Trace,
+    pub outcome: Outcome,
+}
+
+/// Runs `ctrl` against the plant of `scn` with the sequence every FMI master of this project
+/// uses: at each t_k read the plant state and the reference, evaluate the controller, step
+/// the plant over h with the command held, then advance the controller over h.
+pub fn run<C: Controller>(scn: &Scenario, mut ctrl: C) -> Result<Run, super::ParamError> {
+    scn.reference.validate()?;
+    let mut plant = Plant::new(scn.plant, scn.initial)?;
+    let h = scn.control_step;
+    let n = scn.steps();
+    let mut tr = Trace::default();
+    let mut outcome = Outcome::Completed;
+    for k in 0..n {
+        let t = k as f64 * h;
+        let x = *plant.state();
+        let r = scn.reference.at(t);
+        let y = ctrl.output(t, &x, &r);
+        if !y.command.to_array().iter().all(|v| v.is_finite()) {
+            outcome = Outcome::Stopped {
+                t,
+                reason: format!("controller command not finite: {:?}", y.command),
+            };
+            break;
+        }
+        if let Err(e) = plant.step(t, h, &y.command) {
+            outcome = Outcome::Stopped {
+                t,
+                reason: e.to_string(),
+            };
+            break;
+        }
+        tr.t.push(t);
+        tr.state.push(x);
+        tr.reference.push(r);
+        tr.output.push(y);
+        tr.applied.push(*plant.applied());
+        tr.disturbance.push(plant.disturbance());
+        ctrl.advance(t, h, &x, &r);
+    }
+    Ok(Run { trace: tr, outcome })
+}
+
+/// What a run shows besides the table metrics.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    pub table: TableMetrics,
+    /// Time after which every position error stays within `band_position`, s (None: never).
+    pub convergence_position: Option<f64>,
+    /// Same for the attitude errors within `band_attitude`, s.
+    pub convergence_attitude: Option<f64>,
+    pub band_position: f64,
+    pub band_attitude: f64,
+    /// Time each commanded input spent outside its limits (U1, U_φ, U_θ, U_ψ), s.
+    pub time_saturated: [f64; 4],
+    /// Largest |error| per axis x, y, z, φ, θ, ψ over the run; m and rad.
+    pub max_abs_error: [f64; 6],
+    /// Time the PPASMC envelope was violated, s.
+    pub time_envelope_violated: f64,
+    /// Largest |ξ| over the run per axis.
+    pub max_abs_xi: [f64; 6],
+    /// Largest tilt max(|φ|, |θ|) over the run, rad.
+    pub max_tilt: f64,
+    /// True if any sample had a non-finite value.
+    pub non_finite: bool,
+    /// Simulated time actually run, s.
+    pub duration: f64,
+    pub thrust_limits: [f64; 2],
+    pub outcome: Outcome,
+}
+
+/// Convergence bands: the steady envelope widths ρ∞ of section 4 (0.05 m, 0.02 rad).
+pub const BAND_POSITION: f64 = 0.05;
+pub const BAND_ATTITUDE: f64 = 0.02;
+
+impl Run {
+    pub fn summary(&self, scn: &Scenario, metrics_until: f64) -> Summary {
+        let tr = &self.trace;
+        let h = scn.control_step;
+        let errors: Vec<Vec<f64>> = (0..6).map(|i| tr.error(i)).collect();
+        let conv = |axes: std::ops::Range<usize>, band: f64| -> Option<f64> {
+            axes.map(|i| metrics::convergence_time(&tr.t, &errors[i], band))
+                .try_fold(0.0f64, |acc, c| c.map(|c| acc.max(c)))
+        };
+        let complete = matches!(self.outcome, Outcome::Completed);
+        let max_abs = |f: &dyn Fn(usize) -> Vec<f64>| -> [f64; 6] {
+            std::array::from_fn(|i| f(i).iter().fold(0.0f64, |m, v| m.max(v.abs())))
+        };
+        let non_finite = tr.state.iter().any(|s| !s.is_finite())
+            || tr.output.iter().any(|o| {
+                o.error
+                    .iter()
+                    .chain(&o.s)
+                    .chain(&o.d_hat)
+                    .chain(&o.xi)
+                    .chain(&o.envelope_lower)
+                    .chain(&o.envelope_upper)
+                    .any(|v| !v.is_finite())
+            });
+        Summary {
+            table: tr.table_metrics(metrics_until, h),
+            convergence_position: if complete { conv(0..3, BAND_POSITION) } else { None },
+            convergence_attitude: if complete { conv(3..6, BAND_ATTITUDE) } else { None },
+            band_position: BAND_POSITION,
+            band_attitude: BAND_ATTITUDE,
+            time_saturated: std::array::from_fn(|c| {
+                tr.output.iter().filter(|o| o.saturated[c]).count() as f64 * h
+            }),
+            max_abs_error: max_abs(&|i| errors[i].clone()),
+            time_envelope_violated: tr.output.iter().filter(|o| o.envelope_violation).count()
+                as f64
+                * h,
+            max_abs_xi: max_abs(&|i| tr.output.iter().map(|o| o.xi[i]).collect()),
+            max_tilt: tr
+                .state
+                .iter()
+                .fold(0.0f64, |m, s| m.max(s.att.x.abs()).max(s.att.y.abs())),
+            non_finite,
+            duration: tr.t.last().map_or(0.0, |t| t + h),
+            thrust_limits: scn.plant.saturation.u1,
+            outcome: self.outcome.clone(),
+        }
+    }
+}
