@@ -45,7 +45,7 @@ impl Default for LoopParams {
             inertia: [0.002, 0.002, 0.004],
             saturation: Saturation::PHYSICAL,
             uz_min_fraction: 0.1,
-            filter_omega: 50.0,
+            filter_omega: 200.0,
             filter_zeta: 1.0,
             attitude_derivatives: AttitudeDerivatives::CommandFilter,
         }
