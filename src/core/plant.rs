@@ -302,7 +302,8 @@ mod tests {
     #[test]
     fn leaving_the_sane_region_is_an_error_not_nan() {
         let mut s = QuadState::default();
-        s.vel.x = 0.99 * Plant::SANE_LIMIT;
+        s.pos.x = 0.99 * Plant::SANE_LIMIT;
+        s.vel.x = 0.1 * Plant::SANE_LIMIT;
         let mut plant = Plant::new(no_disturbance(), s).unwrap();
         let r = plant.step(0.0, 1.0, &Command::default());
         assert!(matches!(r, Err(PlantError::LeftSaneRegion { .. })));

@@ -173,6 +173,8 @@ pub struct Summary {
     pub max_abs_xi: [f64; 6],
     /// Largest tilt max(|φ|, |θ|) over the run, rad.
     pub max_tilt: f64,
+    /// First time |φ| or |θ| exceeded π/2 (the thrust no longer points up: loss of control), s.
+    pub loss_of_control_at: Option<f64>,
     /// True if any sample had a non-finite value.
     pub non_finite: bool,
     /// Simulated time actually run, s.
@@ -227,10 +229,49 @@ impl Run {
                 .state
                 .iter()
                 .fold(0.0f64, |m, s| m.max(s.att.x.abs()).max(s.att.y.abs())),
+            loss_of_control_at: tr
+                .state
+                .iter()
+                .zip(&tr.t)
+                .find(|(s, _)| s.att.x.abs().max(s.att.y.abs()) > std::f64::consts::FRAC_PI_2)
+                .map(|(_, &t)| t),
             non_finite,
             duration: tr.t.last().map_or(0.0, |t| t + h),
             thrust_limits: scn.plant.saturation.u1,
             outcome: self.outcome.clone(),
         }
+    }
+}
+
+/// Runs the controller `kind` with its default parameters (plant and controller share the
+/// saturation limits of the scenario).
+pub fn run_default(scn: &Scenario, kind: super::ControllerKind) -> Result<Run, super::ParamError> {
+    use super::{apid, asmc, ppasmc, ControllerKind};
+    let lp = super::cascade::LoopParams {
+        saturation: scn.plant.saturation,
+        ..Default::default()
+    };
+    match kind {
+        ControllerKind::Ppasmc => run(
+            scn,
+            ppasmc::Ppasmc::new(ppasmc::PpasmcParams {
+                loop_params: lp,
+                ..Default::default()
+            })?,
+        ),
+        ControllerKind::Asmc => run(
+            scn,
+            asmc::Asmc::new(asmc::AsmcParams {
+                loop_params: lp,
+                ..Default::default()
+            })?,
+        ),
+        ControllerKind::Apid => run(
+            scn,
+            apid::Apid::new(apid::ApidParams {
+                loop_params: lp,
+                ..Default::default()
+            })?,
+        ),
     }
 }
