@@ -1,0 +1,72 @@
+//! The C types of the FMI 2.0 headers (`fmi2TypesPlatform.h`, `fmi2FunctionTypes.h`), declared
+//! here to match them exactly. Enumerations coming from the host are kept as `c_int` and
+//! compared with constants: a Rust `enum` holding an out-of-range value would be undefined
+//! behaviour, an `int` is not.
+#![allow(non_camel_case_types, non_upper_case_globals, non_snake_case)]
+
+use std::ffi::{c_char, c_int, c_uint, c_void};
+
+/// Opaque pointer to one FMU instance (`void*`).
+pub type fmi2Component = *mut c_void;
+/// Opaque pointer to the host's environment, passed back to the logger.
+pub type fmi2ComponentEnvironment = *mut c_void;
+/// Opaque pointer to a saved FMU state.
+pub type fmi2FMUstate = *mut c_void;
+pub type fmi2ValueReference = c_uint;
+pub type fmi2Real = f64;
+pub type fmi2Integer = c_int;
+/// `int`, not `bool`: 0 is false, anything else true.
+pub type fmi2Boolean = c_int;
+pub type fmi2Char = c_char;
+pub type fmi2String = *const fmi2Char;
+pub type fmi2Byte = c_char;
+
+pub const fmi2True: fmi2Boolean = 1;
+pub const fmi2False: fmi2Boolean = 0;
+
+/// `fmi2Status` as the `int` the ABI passes.
+pub type fmi2Status = c_int;
+pub const fmi2OK: fmi2Status = 0;
+pub const fmi2Warning: fmi2Status = 1;
+pub const fmi2Discard: fmi2Status = 2;
+pub const fmi2Error: fmi2Status = 3;
+pub const fmi2Fatal: fmi2Status = 4;
+pub const fmi2Pending: fmi2Status = 5;
+
+/// `fmi2Type`.
+pub type fmi2Type = c_int;
+pub const fmi2ModelExchange: fmi2Type = 0;
+pub const fmi2CoSimulation: fmi2Type = 1;
+
+/// `fmi2StatusKind`.
+pub type fmi2StatusKind = c_int;
+pub const fmi2DoStepStatus: fmi2StatusKind = 0;
+pub const fmi2PendingStatus: fmi2StatusKind = 1;
+pub const fmi2LastSuccessfulTime: fmi2StatusKind = 2;
+pub const fmi2Terminated: fmi2StatusKind = 3;
+
+/// `fmi2CallbackLogger`: variadic, called by this crate with `"%s"` and one formatted message.
+pub type fmi2CallbackLogger = unsafe extern "C" fn(
+    componentEnvironment: fmi2ComponentEnvironment,
+    instanceName: fmi2String,
+    status: fmi2Status,
+    category: fmi2String,
+    message: fmi2String,
+    ...
+);
+pub type fmi2CallbackAllocateMemory = unsafe extern "C" fn(nobj: usize, size: usize) -> *mut c_void;
+pub type fmi2CallbackFreeMemory = unsafe extern "C" fn(obj: *mut c_void);
+pub type fmi2StepFinished =
+    unsafe extern "C" fn(componentEnvironment: fmi2ComponentEnvironment, status: fmi2Status);
+
+/// `fmi2CallbackFunctions`, received by pointer in `fmi2Instantiate`. Every function pointer
+/// may be NULL (`Option` of a function pointer has the same layout as a nullable C pointer).
+#[repr(C)]
+#[derive(Clone, Copy)]
+pub struct fmi2CallbackFunctions {
+    pub logger: Option<fmi2CallbackLogger>,
+    pub allocateMemory: Option<fmi2CallbackAllocateMemory>,
+    pub freeMemory: Option<fmi2CallbackFreeMemory>,
+    pub stepFinished: Option<fmi2StepFinished>,
+    pub componentEnvironment: fmi2ComponentEnvironment,
+}
