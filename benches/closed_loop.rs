@@ -1,1 +1,290 @@
-fn main() {}
+//! Timings of the closed loop and of its parts: one control step of each controller, one plant
+//! step (1 ms, ten RK4 substeps of 0.1 ms), and the whole 20-s closed loop of the comparison
+//! scenario at a 1 ms control step, with and without the trace recording.
+//!
+//! A small self-written harness (no criterion): each case is run once to warm up, then
+//! repeated; the median and the minimum of the repetitions are reported.
+//!
+//! `cargo bench --bench closed_loop` prints the full table.
+//! `cargo bench --bench closed_loop -- --loop-only [REPS]` times only the 20-s PPASMC closed
+//! loop and prints one machine-readable line (`RUST_PPASMC_20S ...`), used by bench/compare.py.
+
+use quadfmu::core::apid::{Apid, ApidParams};
+use quadfmu::core::asmc::{Asmc, AsmcParams};
+use quadfmu::core::ppasmc::{Ppasmc, PpasmcParams};
+use quadfmu::core::scenario::{self, Scenario};
+use quadfmu::core::{Command, Controller, Plant, QuadState, ReferenceSample};
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+/// Simulated time of the closed-loop cases, s.
+const DURATION: f64 = 20.0;
+
+/// Median and minimum of repeated timings of one case.
+#[derive(Debug, Clone, Copy)]
+struct Stats {
+    median: Duration,
+    min: Duration,
+    reps: usize,
+}
+
+/// Runs `f` once to warm up, then `reps` times, and returns the statistics of the repetitions.
+fn measure(reps: usize, mut f: impl FnMut()) -> Stats {
+    f();
+    let mut times: Vec<Duration> = (0..reps)
+        .map(|_| {
+            let start = Instant::now();
+            f();
+            start.elapsed()
+        })
+        .collect();
+    times.sort();
+    Stats {
+        median: times[times.len() / 2],
+        min: times[0],
+        reps,
+    }
+}
+
+/// The 20-s comparison scenario at 1 ms (20 000 control steps).
+fn scenario_20s() -> Scenario {
+    Scenario {
+        duration: DURATION,
+        ..Scenario::comparison()
+    }
+}
+
+/// One closed-loop sample as `scenario::run` sees it.
+#[derive(Clone, Copy)]
+struct Sample {
+    t: f64,
+    state: QuadState,
+    reference: ReferenceSample,
+    command: Command,
+}
+
+/// The states, references and commands of a 20-s PPASMC closed-loop run: the realistic input
+/// sequence for the per-step measurements.
+fn record(scn: &Scenario) -> Vec<Sample> {
+    let ctrl = Ppasmc::new(PpasmcParams::default()).expect("default PPASMC parameters are valid");
+    let run = scenario::run(scn, ctrl).expect("the comparison scenario is valid");
+    assert!(
+        matches!(run.outcome, scenario::Outcome::Completed),
+        "reference run stopped: {:?}",
+        run.outcome
+    );
+    let tr = &run.trace;
+    (0..tr.t.len())
+        .map(|k| Sample {
+            t: tr.t[k],
+            state: tr.state[k],
+            reference: tr.reference[k],
+            command: tr.output[k].command,
+        })
+        .collect()
+}
+
+/// `output` + `advance` of a fresh controller over the recorded sequence.
+fn controller_pass<C: Controller>(proto: &C, samples: &[Sample], h: f64) {
+    let mut c = proto.clone();
+    for s in samples {
+        let y = c.output(s.t, black_box(&s.state), &s.reference);
+        black_box(&y);
+        c.advance(s.t, h, &s.state, &s.reference);
+    }
+    black_box(&c);
+}
+
+/// `Plant::step` over the recorded commands, from the scenario's initial state.
+fn plant_pass(scn: &Scenario, samples: &[Sample], h: f64) {
+    let mut plant = Plant::new(scn.plant, scn.initial).expect("default plant is valid");
+    for s in samples {
+        plant
+            .step(s.t, h, black_box(&s.command))
+            .expect("the recorded commands keep the plant sane");
+    }
+    black_box(plant.state());
+}
+
+/// The closed loop of `scenario::run` without the trace recording and without the checks that
+/// only decide when to stop (same sequence: output, plant step, advance).
+fn loop_without_trace<C: Controller>(scn: &Scenario, proto: &C) {
+    let mut ctrl = proto.clone();
+    let mut plant = Plant::new(scn.plant, scn.initial).expect("default plant is valid");
+    let h = scn.control_step;
+    for k in 0..scn.steps() {
+        let t = k as f64 * h;
+        let x = *plant.state();
+        let r = scn.reference.at(t);
+        let y = ctrl.output(t, &x, &r);
+        plant
+            .step(t, h, &y.command)
+            .expect("the closed loop stays sane");
+        ctrl.advance(t, h, &x, &r);
+    }
+    black_box(plant.state());
+}
+
+fn closed_loop<C: Controller>(scn: &Scenario, proto: &C) {
+    let run = scenario::run(scn, proto.clone()).expect("valid scenario");
+    black_box(&run);
+}
+
+fn us(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e6
+}
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let scn = scenario_20s();
+    let ppasmc = Ppasmc::new(PpasmcParams::default()).expect("default PPASMC parameters");
+
+    if let Some(pos) = args.iter().position(|a| a == "--loop-only") {
+        let reps = args
+            .get(pos + 1)
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(20usize);
+        let st = measure(reps, || closed_loop(&scn, &ppasmc));
+        println!(
+            "RUST_PPASMC_20S median_s={:.6e} min_s={:.6e} reps={} steps={} control_step={} max_substep={}",
+            st.median.as_secs_f64(),
+            st.min.as_secs_f64(),
+            st.reps,
+            scn.steps(),
+            scn.control_step,
+            scn.plant.max_substep
+        );
+        return;
+    }
+
+    let asmc = Asmc::new(AsmcParams::default()).expect("default ASMC parameters");
+    let apid = Apid::new(ApidParams::default()).expect("default APID parameters");
+    let h = scn.control_step;
+    let n = scn.steps();
+    let samples = record(&scn);
+    assert_eq!(samples.len(), n);
+    let substeps = (h / scn.plant.max_substep).ceil() as usize;
+    println!(
+        "quadfmu closed-loop benchmark: {DURATION} s simulated, control step {} ms, RK4 substep {} ms ({substeps} per step), {n} steps",
+        h * 1e3,
+        scn.plant.max_substep * 1e3
+    );
+    println!("(per-step cases run over the states of a recorded 20-s PPASMC run)\n");
+
+    const REPS: usize = 15;
+    let per = |st: Stats| (us(st.median) / n as f64, us(st.min) / n as f64);
+
+    println!(
+        "{:<44} {:>12} {:>12} {:>5}",
+        "case", "median", "min", "reps"
+    );
+    let row = |name: &str, st: Stats, unit_per_step: bool| {
+        if unit_per_step {
+            let (m, mn) = per(st);
+            println!("{name:<44} {:>9.3} µs {:>9.3} µs {:>5}", m, mn, st.reps);
+        } else {
+            println!(
+                "{name:<44} {:>9.2} ms {:>9.2} ms {:>5}",
+                ms(st.median),
+                ms(st.min),
+                st.reps
+            );
+        }
+    };
+
+    let c_pp = measure(REPS, || controller_pass(&ppasmc, &samples, h));
+    row("PPASMC output+advance, per step", c_pp, true);
+    let c_as = measure(REPS, || controller_pass(&asmc, &samples, h));
+    row("ASMC output+advance, per step", c_as, true);
+    let c_ap = measure(REPS, || controller_pass(&apid, &samples, h));
+    row("APID output+advance, per step", c_ap, true);
+    let p = measure(REPS, || plant_pass(&scn, &samples, h));
+    row(
+        &format!("Plant::step 1 ms ({substeps} RK4 substeps), per step"),
+        p,
+        true,
+    );
+    let reference = measure(REPS, || {
+        for s in &samples {
+            black_box(scn.reference.at(black_box(s.t)));
+        }
+    });
+    row("Helix::at (reference), per step", reference, true);
+
+    let names = ["PPASMC", "ASMC", "APID"];
+    for (name, run) in [
+        ("PPASMC", scenario::run(&scn, ppasmc.clone())),
+        ("ASMC", scenario::run(&scn, asmc.clone())),
+        ("APID", scenario::run(&scn, apid.clone())),
+    ] {
+        let run = run.expect("valid scenario");
+        println!(
+            "{name}: {} of {n} steps run, outcome {:?}",
+            run.trace.t.len(),
+            run.outcome
+        );
+    }
+    let ctrl_stats = [c_pp, c_as, c_ap];
+    let mut full = Vec::new();
+    let mut bare = Vec::new();
+    for (k, name) in names.iter().enumerate() {
+        let (f, b) = match k {
+            0 => (
+                measure(REPS, || closed_loop(&scn, &ppasmc)),
+                measure(REPS, || loop_without_trace(&scn, &ppasmc)),
+            ),
+            1 => (
+                measure(REPS, || closed_loop(&scn, &asmc)),
+                measure(REPS, || loop_without_trace(&scn, &asmc)),
+            ),
+            _ => (
+                measure(REPS, || closed_loop(&scn, &apid)),
+                measure(REPS, || loop_without_trace(&scn, &apid)),
+            ),
+        };
+        row(&format!("{name} scenario::run, 20 s"), f, false);
+        row(&format!("{name} closed loop without trace, 20 s"), b, false);
+        full.push(f);
+        bare.push(b);
+    }
+
+    println!("\nWhere the time goes in scenario::run (20 s, medians):");
+    println!(
+        "{:<8} {:>10} {:>9} {:>11} {:>9} {:>11} {:>9}",
+        "", "total ms", "plant %", "controller %", "ref %", "trace+ck %", "rest %"
+    );
+    for k in 0..3 {
+        let total = ms(full[k].median);
+        let plant = ms(p.median);
+        let ctrl = ms(ctrl_stats[k].median);
+        let refr = ms(reference.median);
+        let trace = ms(full[k].median) - ms(bare[k].median);
+        let rest = total - plant - ctrl - refr - trace;
+        let pc = |v: f64| 100.0 * v / total;
+        println!(
+            "{:<8} {:>10.2} {:>9.1} {:>11.1} {:>9.1} {:>11.1} {:>9.1}",
+            names[k],
+            total,
+            pc(plant),
+            pc(ctrl),
+            pc(refr),
+            pc(trace),
+            pc(rest)
+        );
+    }
+    println!(
+        "(plant, controller, reference: the separate per-step passes above times {n}; trace+ck: \
+         scenario::run minus the loop without trace recording and finiteness checks; rest: \
+         what the separate passes do not account for, e.g. cache effects, can be negative)"
+    );
+    println!(
+        "\nRUST_PPASMC_20S median_s={:.6e} min_s={:.6e} reps={} steps={n} control_step={h} max_substep={}",
+        full[0].median.as_secs_f64(),
+        full[0].min.as_secs_f64(),
+        full[0].reps,
+        scn.plant.max_substep
+    );
+}
