@@ -15,33 +15,70 @@ use quadfmu::core::types::Saturation;
 type Variant = (&'static str, Box<dyn Fn(&mut PpasmcParams, &mut Scenario)>);
 
 fn main() {
-    let v = |name: &'static str, f: fn(&mut PpasmcParams, &mut Scenario)| -> Variant { (name, Box::new(f)) };
+    let v = |name: &'static str, f: fn(&mut PpasmcParams, &mut Scenario)| -> Variant {
+        (name, Box::new(f))
+    };
     let variants: Vec<Variant> = vec![
         v("defaults", |_, _| {}),
-        v("T_s = 1.0 / 0.5 s (pos / att)", |p, _| { p.t_s_position = 1.0; p.t_s_attitude = 0.5 }),
-        v("T_s = 2.0 / 1.0 s", |p, _| { p.t_s_position = 2.0; p.t_s_attitude = 1.0 }),
-        v("T_s = 3.0 / 2.0 s", |p, _| { p.t_s_position = 3.0; p.t_s_attitude = 2.0 }),
+        v("T_s = 1.0 / 0.5 s (pos / att)", |p, _| {
+            p.t_s_position = 1.0;
+            p.t_s_attitude = 0.5
+        }),
+        v("T_s = 2.0 / 1.0 s", |p, _| {
+            p.t_s_position = 2.0;
+            p.t_s_attitude = 1.0
+        }),
+        v("T_s = 3.0 / 2.0 s", |p, _| {
+            p.t_s_position = 3.0;
+            p.t_s_attitude = 2.0
+        }),
         v("C2 = 0.1", |p, _| p.c_2 = 0.1),
         v("C2 = 10", |p, _| p.c_2 = 10.0),
-        v("eqs. (9)-(10) with 1 - b as printed", |p, _| p.compensation = CompensationDenominator::Printed),
+        v("eqs. (9)-(10) with 1 - b as printed", |p, _| {
+            p.compensation = CompensationDenominator::Printed
+        }),
         v("RBF 3 nodes", |p, _| p.rbf.nodes = 3),
         v("RBF 9 nodes", |p, _| p.rbf.nodes = 9),
         v("RBF width 0.5", |p, _| p.rbf.width = 0.5),
         v("RBF width 2", |p, _| p.rbf.width = 2.0),
-        v("RBF input [e_rho, de_rho]", |p, _| p.rbf.input = RbfInput::TransformedError),
-        v("chi of eq. (21) as printed", |p, _| p.reaching_law.chi = ChiForm::Printed),
-        v("Delta u: thrust saturation only", |p, _| p.anti_windup_input = AntiWindupInput::ThrustSaturationOnly),
-        v("command filter 60 rad/s", |p, _| p.loop_params.filter_omega = 60.0),
-        v("command filter 100 rad/s", |p, _| p.loop_params.filter_omega = 100.0),
-        v("command filter 500 rad/s", |p, _| p.loop_params.filter_omega = 500.0),
-        v("attitude command derivatives = 0", |p, _| p.loop_params.attitude_derivatives = AttitudeDerivatives::Zero),
-        v("U_z floor 0.05 m g", |p, _| p.loop_params.uz_min_fraction = 0.05),
-        v("U_z floor 0.3 m g", |p, _| p.loop_params.uz_min_fraction = 0.3),
+        v("RBF input [e_rho, de_rho]", |p, _| {
+            p.rbf.input = RbfInput::TransformedError
+        }),
+        v("chi of eq. (21) as printed", |p, _| {
+            p.reaching_law.chi = ChiForm::Printed
+        }),
+        v("Delta u: thrust saturation only", |p, _| {
+            p.anti_windup_input = AntiWindupInput::ThrustSaturationOnly
+        }),
+        v("command filter 60 rad/s", |p, _| {
+            p.loop_params.filter_omega = 60.0
+        }),
+        v("command filter 100 rad/s", |p, _| {
+            p.loop_params.filter_omega = 100.0
+        }),
+        v("command filter 500 rad/s", |p, _| {
+            p.loop_params.filter_omega = 500.0
+        }),
+        v("attitude command derivatives = 0", |p, _| {
+            p.loop_params.attitude_derivatives = AttitudeDerivatives::Zero
+        }),
+        v("U_z floor 0.05 m g", |p, _| {
+            p.loop_params.uz_min_fraction = 0.05
+        }),
+        v("U_z floor 0.3 m g", |p, _| {
+            p.loop_params.uz_min_fraction = 0.3
+        }),
         v("control step 0.5 ms", |_, s| s.control_step = 5e-4),
         v("control step 2 ms", |_, s| s.control_step = 2e-3),
         v("control step 5 ms", |_, s| s.control_step = 5e-3),
-        v("U1 in [0, 30] N", |p, s| { s.plant.saturation.u1 = [0.0, 30.0]; p.loop_params.saturation.u1 = [0.0, 30.0] }),
-        v("U1 in [0, 60] N", |p, s| { s.plant.saturation.u1 = [0.0, 60.0]; p.loop_params.saturation.u1 = [0.0, 60.0] }),
+        v("U1 in [0, 30] N", |p, s| {
+            s.plant.saturation.u1 = [0.0, 30.0];
+            p.loop_params.saturation.u1 = [0.0, 30.0]
+        }),
+        v("U1 in [0, 60] N", |p, s| {
+            s.plant.saturation.u1 = [0.0, 60.0];
+            p.loop_params.saturation.u1 = [0.0, 60.0]
+        }),
     ];
     println!("| variant | RMSE x, y, z, ψ | IAE x, y, z, ψ | avg RMSE / IAE | conv. pos / att (s) | envelope violated (s) | printed limits [-20, 20] N |");
     println!("|---|---|---|---|---|---|---|");
@@ -55,11 +92,14 @@ fn main() {
         f(&mut pp, &mut sp);
         sp.plant.saturation = Saturation::PAPER_PRINTED;
         pp.loop_params.saturation = Saturation::PAPER_PRINTED;
-        let printed = run(&sp, Ppasmc::new(pp).unwrap()).unwrap().summary(&sp, PAPER_DURATION);
+        let printed = run(&sp, Ppasmc::new(pp).unwrap())
+            .unwrap()
+            .summary(&sp, PAPER_DURATION);
         let s = s.unwrap();
         let f4 = |a: [f64; 4]| a.map(|v| format!("{v:.4}")).join(", ");
         let c = |c: Option<f64>| c.map_or("never".into(), |c| format!("{c:.2}"));
-        let lost = |l: Option<f64>| l.map_or("in control".to_string(), |t| format!("lost at {t:.2} s"));
+        let lost =
+            |l: Option<f64>| l.map_or("in control".to_string(), |t| format!("lost at {t:.2} s"));
         println!(
             "| {name} | {} | {} | {:.4} / {:.4} | {} / {} | {:.3} {} | {}, max z error {:.1} m, max abs xi_z {:.1e} |",
             f4(s.table.rmse), f4(s.table.iae), s.table.rmse_avg, s.table.iae_avg,

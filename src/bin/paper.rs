@@ -61,8 +61,14 @@ fn real_main(out: &Path) -> Result<(), Box<dyn std::error::Error>> {
             "convergence_attitude_s": paper::convergence(k).1,
         }))).collect::<BTreeMap<_, _>>(),
     });
-    std::fs::write(out.join("metrics.json"), serde_json::to_string_pretty(&doc)?)?;
-    println!("\nwrote {}/metrics.json and the CSV time series", out.display());
+    std::fs::write(
+        out.join("metrics.json"),
+        serde_json::to_string_pretty(&doc)?,
+    )?;
+    println!(
+        "\nwrote {}/metrics.json and the CSV time series",
+        out.display()
+    );
     Ok(())
 }
 
@@ -72,7 +78,10 @@ fn pct(ours: f64, theirs: f64) -> String {
 
 fn print_tables(per: &BTreeMap<String, Summary>) {
     for (title, pick) in [
-        ("Table 1 (RMSE)", (|m: &TableMetrics| (m.rmse, m.rmse_avg)) as fn(&TableMetrics) -> ([f64; 4], f64)),
+        (
+            "Table 1 (RMSE)",
+            (|m: &TableMetrics| (m.rmse, m.rmse_avg)) as fn(&TableMetrics) -> ([f64; 4], f64),
+        ),
         ("Table 2 (IAE)", |m: &TableMetrics| (m.iae, m.iae_avg)),
     ] {
         println!("\n{title}: ours / paper / difference");
@@ -86,14 +95,24 @@ fn print_tables(per: &BTreeMap<String, Summary>) {
             let (ours, ours_avg) = pick(&s.table);
             let (theirs, theirs_avg) = pick(&paper::table(kind));
             let mut line = format!("{:<8}", kind.name());
-            for (o, t) in ours.iter().chain([&ours_avg]).zip(theirs.iter().chain([&theirs_avg])) {
+            for (o, t) in ours
+                .iter()
+                .chain([&ours_avg])
+                .zip(theirs.iter().chain([&theirs_avg]))
+            {
                 let _ = write!(line, "{:>28}", format!("{o:.4} / {t:.4} / {}", pct(*o, *t)));
             }
             println!("{line}");
         }
     }
     let avg = |k: ControllerKind, f: fn(&TableMetrics) -> f64| f(&per[k.name()].table);
-    for (name, f) in [("RMSE", (|m: &TableMetrics| m.rmse_avg) as fn(&TableMetrics) -> f64), ("IAE", |m: &TableMetrics| m.iae_avg)] {
+    for (name, f) in [
+        (
+            "RMSE",
+            (|m: &TableMetrics| m.rmse_avg) as fn(&TableMetrics) -> f64,
+        ),
+        ("IAE", |m: &TableMetrics| m.iae_avg),
+    ] {
         let p = avg(ControllerKind::Ppasmc, f);
         for base in [ControllerKind::Asmc, ControllerKind::Apid] {
             let b = avg(base, f);
@@ -102,7 +121,8 @@ fn print_tables(per: &BTreeMap<String, Summary>) {
                 if p < b { "beats" } else { "does not beat" },
                 base.name(),
                 100.0 * (b - p) / b,
-                100.0 * (f(&paper::table(base)) - f(&paper::table(ControllerKind::Ppasmc))) / f(&paper::table(base))
+                100.0 * (f(&paper::table(base)) - f(&paper::table(ControllerKind::Ppasmc)))
+                    / f(&paper::table(base))
             );
         }
     }
@@ -141,7 +161,9 @@ fn fit_duration(run: &Run, scn: &Scenario, kind: ControllerKind) -> (f64, f64) {
         let t = k as f64 * 0.5;
         let m = run.trace.table_metrics(t, scn.control_step);
         let err: f64 = (0..3)
-            .map(|i| (m.rmse[i] / theirs.rmse[i]).ln().abs() + (m.iae[i] / theirs.iae[i]).ln().abs())
+            .map(|i| {
+                (m.rmse[i] / theirs.rmse[i]).ln().abs() + (m.iae[i] / theirs.iae[i]).ln().abs()
+            })
             .sum::<f64>()
             / 6.0;
         if err < best.1 {
@@ -161,14 +183,27 @@ fn write_csv(path: &Path, run: &Run) -> std::io::Result<()> {
     }
     s.push('\n');
     for k in 0..tr.t.len() {
-        let (x, r, o, a) = (&tr.state[k], &tr.reference[k], &tr.output[k], &tr.applied[k]);
+        let (x, r, o, a) = (
+            &tr.state[k],
+            &tr.reference[k],
+            &tr.output[k],
+            &tr.applied[k],
+        );
         let mut row: Vec<f64> = vec![tr.t[k]];
         row.extend(x.to_array());
         row.extend([r.pos.x, r.pos.y, r.pos.z, r.psi[0], o.phi_d, o.theta_d]);
         row.extend(o.command.to_array());
         row.extend(a.to_array());
         row.push(tr.disturbance[k]);
-        for v in [o.error, o.envelope_lower, o.envelope_upper, o.s, o.d_hat, o.xi, o.rho_c] {
+        for v in [
+            o.error,
+            o.envelope_lower,
+            o.envelope_upper,
+            o.s,
+            o.d_hat,
+            o.xi,
+            o.rho_c,
+        ] {
             row.extend(v);
         }
         let line: Vec<String> = row.iter().map(|v| format!("{v:.9e}")).collect();

@@ -82,7 +82,11 @@ impl Apid {
         let mut e = [0.0; 6];
         let mut pid = [0.0; 6];
         let cas = cascade::cascade(lp, &self.filters, r, |i, d| {
-            let w = if i < 3 { p.omega_position } else { p.omega_attitude };
+            let w = if i < 3 {
+                p.omega_position
+            } else {
+                p.omega_attitude
+            };
             let (kp, ki, kd) = (3.0 * w * w, w * w * w, 3.0 * w);
             let (ei, dei) = (x1[i] - d[0], x2[i] - d[1]);
             e[i] = ei;

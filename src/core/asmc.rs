@@ -86,7 +86,11 @@ impl Asmc {
         let mut s = [0.0; 6];
         let mut dk = [0.0; 6];
         let cas = cascade::cascade(lp, &self.filters, r, |i, d| {
-            let w = if i < 3 { p.omega_position } else { p.omega_attitude };
+            let w = if i < 3 {
+                p.omega_position
+            } else {
+                p.omega_attitude
+            };
             let (ei, dei) = (x1[i] - d[0], x2[i] - d[1]);
             let si = dei + w * ei;
             let grow = if si.abs() > p.phi { 1.0 } else { -1.0 };

@@ -61,6 +61,7 @@ pub mod paper {
     use crate::core::ControllerKind;
 
     /// The paper's figures for a controller (Table 1: RMSE, Table 2: IAE).
+    #[allow(clippy::approx_constant)] // 0.4343 is APID's average IAE, not log10(e)
     pub fn table(kind: ControllerKind) -> TableMetrics {
         let (rmse, rmse_avg, iae, iae_avg) = match kind {
             ControllerKind::Ppasmc => (
@@ -114,7 +115,10 @@ mod tests {
     #[test]
     fn convergence_time_is_the_last_exit_from_the_band() {
         let t = [0.0, 1.0, 2.0, 3.0, 4.0];
-        assert_eq!(convergence_time(&t, &[1.0, 0.0, 1.0, 0.0, 0.0], 0.5), Some(3.0));
+        assert_eq!(
+            convergence_time(&t, &[1.0, 0.0, 1.0, 0.0, 0.0], 0.5),
+            Some(3.0)
+        );
         assert_eq!(convergence_time(&t, &[0.0; 5], 0.5), Some(0.0));
         assert_eq!(convergence_time(&t, &[0.0, 0.0, 0.0, 0.0, 1.0], 0.5), None);
     }

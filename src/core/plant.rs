@@ -244,7 +244,9 @@ mod tests {
         let mut plant = Plant::new(p, QuadState::default()).unwrap();
         let t_end = 1.0;
         for k in 0..100 {
-            plant.step(k as f64 * 0.01, 0.01, &Command::default()).unwrap();
+            plant
+                .step(k as f64 * 0.01, 0.01, &Command::default())
+                .unwrap();
         }
         let s = plant.state();
         assert!((s.pos.z + 0.5 * p.g * t_end * t_end).abs() < 1e-10);
@@ -277,7 +279,10 @@ mod tests {
         assert_eq!(bad(|p| p.saturation.u1 = [5.0, 1.0]).name, "U1");
         assert_eq!(bad(|p| p.saturation.u_psi = [0.0, 0.0]).name, "U_psi");
         assert_eq!(bad(|p| p.max_substep = 0.0).name, "max_substep");
-        assert_eq!(bad(|p| p.disturbance.scale = f64::INFINITY).name, "disturbance_scale");
+        assert_eq!(
+            bad(|p| p.disturbance.scale = f64::INFINITY).name,
+            "disturbance_scale"
+        );
     }
 
     #[test]

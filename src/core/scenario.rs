@@ -101,7 +101,10 @@ impl Trace {
     /// Tables 1–2 metrics over the samples with t < `until`.
     pub fn table_metrics(&self, until: f64, dt: f64) -> TableMetrics {
         let n = self.t.iter().take_while(|&&t| t < until - 1e-12).count();
-        let e: Vec<Vec<f64>> = [0, 1, 2, 5].iter().map(|&i| self.error(i)[..n].to_vec()).collect();
+        let e: Vec<Vec<f64>> = [0, 1, 2, 5]
+            .iter()
+            .map(|&i| self.error(i)[..n].to_vec())
+            .collect();
         TableMetrics::from_errors([&e[0], &e[1], &e[2], &e[3]], dt)
     }
 }
@@ -213,8 +216,16 @@ impl Run {
             });
         Summary {
             table: tr.table_metrics(metrics_until, h),
-            convergence_position: if complete { conv(0..3, BAND_POSITION) } else { None },
-            convergence_attitude: if complete { conv(3..6, BAND_ATTITUDE) } else { None },
+            convergence_position: if complete {
+                conv(0..3, BAND_POSITION)
+            } else {
+                None
+            },
+            convergence_attitude: if complete {
+                conv(3..6, BAND_ATTITUDE)
+            } else {
+                None
+            },
             band_position: BAND_POSITION,
             band_attitude: BAND_ATTITUDE,
             time_saturated: std::array::from_fn(|c| {

@@ -84,8 +84,7 @@ const AXES: [&str; 6] = ["x", "y", "z", "phi", "theta", "psi"];
 impl PpasmcParams {
     pub fn validate(&self) -> Result<(), ParamError> {
         self.loop_params.validate()?;
-        for i in 0..6 {
-            let a = AXES[i];
+        for (i, a) in AXES.iter().enumerate() {
             Check::positive(&format!("rho_inf_{a}"), self.rho_inf[i])?;
             Check::finite(&format!("rho_0_{a}"), self.rho_0[i])?;
             if self.rho_0[i] <= self.rho_inf[i] {
@@ -228,10 +227,7 @@ impl Ppasmc {
         let d_rbf = st.rbf.derivative(&p.rbf, &h, s);
         // Control law (30).
         let s1_dot = p.reaching_law.s1_dot(s);
-        let u = (-tr.a * tr.e_rho - d_gamma - f - d_hat
-            + desired[2]
-            + e1_0 * beta[2]
-            + tr.dc
+        let u = (-tr.a * tr.e_rho - d_gamma - f - d_hat + desired[2] + e1_0 * beta[2] + tr.dc
             - eta * tr.de_rho
             + sf.k_s4 * p.k_xi * st.xi
             + s1_dot)
@@ -328,7 +324,10 @@ impl Controller for Ppasmc {
     fn advance(&mut self, t: f64, h: f64, x: &QuadState, r: &ReferenceSample) {
         let ev = self.evaluate(t, x, r);
         if self.start.is_none() {
-            self.start = Some(Start { t0: t, e1_0: ev.e1_0 });
+            self.start = Some(Start {
+                t0: t,
+                e1_0: ev.e1_0,
+            });
         }
         for (i, c) in ev.channels.iter().enumerate() {
             let st = &mut self.channels[i];

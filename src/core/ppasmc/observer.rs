@@ -109,8 +109,8 @@ impl RbfState {
     /// Eq. (32): `ŵ̇ = σ1 (s h_r − ŵ)`, `λ̂̇ = σ2 (s tanh(μ s) − λ̂)`.
     pub fn derivative(&self, p: &RbfParams, h: &[f64; MAX_NODES], s: f64) -> RbfState {
         let mut d = RbfState::default();
-        for j in 0..p.nodes {
-            d.w_hat[j] = p.sigma1 * (s * h[j] - self.w_hat[j]);
+        for ((dw, w), h) in d.w_hat.iter_mut().zip(&self.w_hat).zip(h).take(p.nodes) {
+            *dw = p.sigma1 * (s * h - w);
         }
         d.lambda_hat = p.sigma2 * (s * (p.mu * s).tanh() - self.lambda_hat);
         d
@@ -146,8 +146,8 @@ mod tests {
             let d = st.derivative(&p, &h, 0.3);
             st.add_scaled(&d, 1e-3);
         }
-        for j in 0..p.nodes {
-            assert!((st.w_hat[j] - 0.3 * h[j]).abs() < 1e-6);
+        for (w, h) in st.w_hat.iter().zip(h).take(p.nodes) {
+            assert!((w - 0.3 * h).abs() < 1e-6);
         }
         assert!((st.lambda_hat - 0.3 * (3.0f64).tanh()).abs() < 1e-6);
     }

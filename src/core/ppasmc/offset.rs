@@ -23,8 +23,8 @@ pub fn beta(t: f64, t_s: f64) -> [f64; 3] {
     let e = (t / t_s).exp();
     let b = omt * e;
     let db = e * (-sech2 * du + omt / t_s);
-    let ddb =
-        e * (2.0 * sech2 * tanh * du * du - sech2 * ddu - 2.0 * sech2 * du / t_s + omt / (t_s * t_s));
+    let ddb = e
+        * (2.0 * sech2 * tanh * du * du - sech2 * ddu - 2.0 * sech2 * du / t_s + omt / (t_s * t_s));
     [b, db, ddb]
 }
 

@@ -39,7 +39,10 @@ impl Surface {
         Check::positive("k_s4", self.k_s4)?;
         Check::finite("k_s2", self.k_s2)?;
         if self.k_s2 <= 1.0 {
-            return Err(ParamError::new("k_s2", format!("must be > 1, got {}", self.k_s2)));
+            return Err(ParamError::new(
+                "k_s2",
+                format!("must be > 1, got {}", self.k_s2),
+            ));
         }
         let (p, q) = (self.p, self.q);
         let odd = p % 2 == 1 && q % 2 == 1;

@@ -1,0 +1,131 @@
+//! Closed-loop checks of the paper's scenario, natively (issue: core).
+
+use quadfmu::core::metrics::paper;
+use quadfmu::core::scenario::{run_default, Outcome, Run, Scenario, PAPER_DURATION};
+use quadfmu::core::ControllerKind;
+
+fn comparison(kind: ControllerKind) -> (Scenario, Run) {
+    let mut scn = Scenario::comparison();
+    scn.duration = 20.0;
+    let run = run_default(&scn, kind).unwrap();
+    (scn, run)
+}
+
+#[test]
+fn ppasmc_errors_stay_inside_the_prescribed_envelope() {
+    let (_, run) = comparison(ControllerKind::Ppasmc);
+    assert_eq!(run.outcome, Outcome::Completed);
+    for (k, o) in run.trace.output.iter().enumerate() {
+        assert!(
+            !o.envelope_violation,
+            "violation flag at t = {}",
+            run.trace.t[k]
+        );
+        for i in 0..6 {
+            assert!(
+                o.envelope_lower[i] < o.error[i] && o.error[i] < o.envelope_upper[i],
+                "axis {i} at t = {}: {} not in ({}, {})",
+                run.trace.t[k],
+                o.error[i],
+                o.envelope_lower[i],
+                o.envelope_upper[i]
+            );
+        }
+    }
+}
+
+#[test]
+fn ppasmc_position_metrics_within_35_percent_of_tables_1_and_2() {
+    let (scn, run) = comparison(ControllerKind::Ppasmc);
+    let ours = run.summary(&scn, PAPER_DURATION).table;
+    let theirs = paper::table(ControllerKind::Ppasmc);
+    for i in 0..3 {
+        for (what, o, t) in [
+            ("RMSE", ours.rmse[i], theirs.rmse[i]),
+            ("IAE", ours.iae[i], theirs.iae[i]),
+        ] {
+            let rel = (o - t) / t;
+            assert!(
+                rel.abs() <= 0.35,
+                "{what} axis {i}: ours {o:.4}, paper {t:.4} ({:+.1} %)",
+                100.0 * rel
+            );
+        }
+    }
+}
+
+#[test]
+fn no_signal_is_ever_non_finite_in_either_scenario() {
+    for mut scn in [Scenario::comparison(), Scenario::printed_limits()] {
+        scn.duration = 20.0;
+        for kind in ControllerKind::ALL {
+            let run = run_default(&scn, kind).unwrap();
+            let s = run.summary(&scn, PAPER_DURATION);
+            assert!(!s.non_finite, "{} {}", scn.name, kind.name());
+            assert_eq!(
+                run.outcome,
+                Outcome::Completed,
+                "{} {}",
+                scn.name,
+                kind.name()
+            );
+            assert_eq!(run.trace.t.len(), scn.steps());
+            assert!(run.trace.output.iter().all(|o| o
+                .command
+                .to_array()
+                .iter()
+                .all(|v| v.is_finite())));
+        }
+    }
+}
+
+#[test]
+fn every_controller_tracks_in_the_comparison_scenario() {
+    for kind in ControllerKind::ALL {
+        let (scn, run) = comparison(kind);
+        let s = run.summary(&scn, PAPER_DURATION);
+        assert!(s.loss_of_control_at.is_none(), "{}", kind.name());
+        let conv = s.convergence_position.expect("position converges");
+        assert!(
+            conv < 3.0,
+            "{}: position converged only at {conv} s",
+            kind.name()
+        );
+        // After convergence the position error stays within the 5 cm band to the end.
+        assert!(s.convergence_attitude.is_some(), "{}", kind.name());
+    }
+}
+
+#[test]
+fn printed_limits_scenario_runs_to_the_end_and_reports_the_documented_outcome() {
+    let mut scn = Scenario::printed_limits();
+    scn.duration = 20.0;
+    for kind in ControllerKind::ALL {
+        let run = run_default(&scn, kind).unwrap();
+        let s = run.summary(&scn, PAPER_DURATION);
+        assert!((s.duration - 20.0).abs() < 1e-9);
+        // U1 is saturated nearly all the time and the climb cannot be followed.
+        assert!(
+            s.time_saturated[0] > 19.0,
+            "{}: {:?}",
+            kind.name(),
+            s.time_saturated
+        );
+        assert!(
+            s.max_abs_error[2] > 10.0,
+            "{}: {:?}",
+            kind.name(),
+            s.max_abs_error
+        );
+        assert!(s.convergence_position.is_none());
+        // PPASMC's anti-windup state runs away and the vehicle tumbles
+        // (docs/paper-notes.md, "The anti-windup loop runs away"); the baselines stay upright.
+        match kind {
+            ControllerKind::Ppasmc => {
+                assert!(s.loss_of_control_at.is_some());
+                assert!(s.max_abs_xi[2] > 1e9, "{:?}", s.max_abs_xi);
+            }
+            _ => assert!(s.loss_of_control_at.is_none(), "{}", kind.name()),
+        }
+    }
+}
