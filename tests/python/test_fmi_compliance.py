@@ -1,0 +1,113 @@
+"""FMU-level checks of every packaged FMU (dist/*.fmu, built by `make fmus`).
+
+For each FMU: fmpy's validator finds no problem, fmu-manipulation-toolbox's `fmutool -check`
+finds no problem, the default experiment simulates with finite results, and a rollback with
+FMU state get/set (and serialization) reproduces the run to the bit.
+"""
+import shutil
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description, simulate_fmu
+from fmpy.fmi2 import FMU2Slave
+from fmpy.validation import validate_fmu
+
+ROOT = Path(__file__).resolve().parents[2]
+FMUS = sorted((ROOT / "dist").glob("*.fmu"))
+
+pytestmark = pytest.mark.skipif(not FMUS, reason="no dist/*.fmu: run `make fmus` first")
+
+
+@pytest.fixture(params=FMUS, ids=lambda p: p.stem)
+def fmu(request):
+    return request.param
+
+
+def test_validate_fmu_finds_no_problem(fmu):
+    assert validate_fmu(str(fmu)) == []
+
+
+def test_fmutool_check_finds_no_problem(fmu):
+    tool = shutil.which("fmutool") or str(Path(sys.executable).parent / "fmutool")
+    if not Path(tool).exists():
+        pytest.skip("fmutool (fmu-manipulation-toolbox) not installed")
+    out = subprocess.run([tool, "-input", str(fmu), "-check"], capture_output=True, text=True)
+    text = out.stdout + out.stderr
+    assert out.returncode == 0, text
+    assert "seems to be compliant with FMI-2.0" in text, text
+    assert "No semantic error" in text, text
+    assert "ERROR" not in text, text
+
+
+def test_archive_layout(fmu):
+    names = zipfile.ZipFile(fmu).namelist()
+    assert "modelDescription.xml" in names
+    assert "documentation/index.html" in names
+    assert f"binaries/linux64/{fmu.stem}.so" in names
+
+
+def test_default_experiment_simulates(fmu):
+    md = read_model_description(str(fmu))
+    result = simulate_fmu(str(fmu))
+    de = md.defaultExperiment
+    assert result["time"][0] == pytest.approx(float(de.startTime))
+    assert result["time"][-1] == pytest.approx(float(de.stopTime))
+    for name in result.dtype.names:
+        assert np.all(np.isfinite(result[name].astype(float))), name
+
+
+def _outputs(slave, md):
+    real = [v.valueReference for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
+    return np.array(slave.getReal(real)).view(np.uint64) if real else np.array([], dtype=np.uint64)
+
+
+def test_fmu_state_rollback_is_bit_exact(fmu):
+    md = read_model_description(str(fmu))
+    assert md.coSimulation.canGetAndSetFMUstate and md.coSimulation.canSerializeFMUstate
+    unzipdir = extract(str(fmu))
+    try:
+        slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir,
+                          modelIdentifier=md.coSimulation.modelIdentifier, instanceName="a")
+        slave.instantiate()
+        slave.setupExperiment(startTime=0.0)
+        slave.enterInitializationMode()
+        slave.exitInitializationMode()
+        h = float(md.defaultExperiment.stepSize)
+        t = 0.0
+        for _ in range(5):
+            slave.doStep(t, h)
+            t += h
+        state = slave.getFMUstate()
+        blob = slave.serializeFMUstate(state)
+        ts = t
+        for _ in range(7):
+            slave.doStep(t, h)
+            t += h
+        reference = _outputs(slave, md)
+        for restore in (lambda: state, lambda: slave.deSerializeFMUstate(blob)):
+            slave.setFMUstate(restore())
+            t = ts
+            for _ in range(7):
+                slave.doStep(t, h)
+                t += h
+            assert np.array_equal(_outputs(slave, md), reference)
+        slave.freeFMUstate(state)
+        slave.terminate()
+        slave.freeInstance()
+    finally:
+        shutil.rmtree(unzipdir, ignore_errors=True)
+
+
+def test_passthrough_feedthrough():
+    path = ROOT / "dist" / "Passthrough.fmu"
+    if not path.exists():
+        pytest.skip("Passthrough.fmu not built")
+    inputs = np.array([(0.0, 1.0, 2.0), (1.0, 1.0, 2.0)],
+                      dtype=[("time", float), ("u_1", float), ("u_5", float)])
+    result = simulate_fmu(str(path), input=inputs, start_values={"gain": 0.5})
+    assert np.allclose(result["y_1"], 1.5)
+    assert np.allclose(result["x"][-1], 1.0, atol=1e-9)
