@@ -157,6 +157,17 @@ fn main() {
             scn.control_step,
             scn.plant.max_substep
         );
+        let run = scenario::run(&scn, ppasmc.clone()).expect("valid scenario");
+        let m = run
+            .trace
+            .table_metrics(scenario::PAPER_DURATION, scn.control_step);
+        let list = |v: [f64; 4]| v.map(|x| format!("{x:.17e}")).join(",");
+        println!(
+            "RUST_PPASMC_METRICS until={} rmse={} iae={}",
+            scenario::PAPER_DURATION,
+            list(m.rmse),
+            list(m.iae)
+        );
         return;
     }
 
