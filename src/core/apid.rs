@@ -20,16 +20,19 @@ pub struct ApidParams {
     pub sigma: f64,
 }
 
+impl ApidParams {
+    pub const DEFAULT: Self = Self {
+        loop_params: LoopParams::DEFAULT,
+        omega_position: 7.52 / 2.0,
+        omega_attitude: 10.0 * (7.52 / 2.0),
+        gamma_kappa: 2.0,
+        sigma: 0.5,
+    };
+}
+
 impl Default for ApidParams {
     fn default() -> Self {
-        let omega_position = 7.52 / 2.0;
-        Self {
-            loop_params: LoopParams::default(),
-            omega_position,
-            omega_attitude: 10.0 * omega_position,
-            gamma_kappa: 2.0,
-            sigma: 0.5,
-        }
+        Self::DEFAULT
     }
 }
 

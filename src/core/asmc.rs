@@ -23,17 +23,20 @@ pub struct AsmcParams {
     pub k_min: f64,
 }
 
+impl AsmcParams {
+    pub const DEFAULT: Self = Self {
+        loop_params: LoopParams::DEFAULT,
+        omega_position: 5.83 / 2.5,
+        omega_attitude: 10.0 * (5.83 / 2.5),
+        gamma: 2.0,
+        phi: 0.05,
+        k_min: 0.01,
+    };
+}
+
 impl Default for AsmcParams {
     fn default() -> Self {
-        let omega_position = 5.83 / 2.5;
-        Self {
-            loop_params: LoopParams::default(),
-            omega_position,
-            omega_attitude: 10.0 * omega_position,
-            gamma: 2.0,
-            phi: 0.05,
-            k_min: 0.01,
-        }
+        Self::DEFAULT
     }
 }
 

@@ -37,18 +37,22 @@ pub enum AttitudeDerivatives {
     Zero,
 }
 
+impl LoopParams {
+    pub const DEFAULT: Self = Self {
+        m: 2.0,
+        g: 9.8,
+        inertia: [0.002, 0.002, 0.004],
+        saturation: Saturation::PHYSICAL,
+        uz_min_fraction: 0.1,
+        filter_omega: 200.0,
+        filter_zeta: 1.0,
+        attitude_derivatives: AttitudeDerivatives::CommandFilter,
+    };
+}
+
 impl Default for LoopParams {
     fn default() -> Self {
-        Self {
-            m: 2.0,
-            g: 9.8,
-            inertia: [0.002, 0.002, 0.004],
-            saturation: Saturation::PHYSICAL,
-            uz_min_fraction: 0.1,
-            filter_omega: 200.0,
-            filter_zeta: 1.0,
-            attitude_derivatives: AttitudeDerivatives::CommandFilter,
-        }
+        Self::DEFAULT
     }
 }
 

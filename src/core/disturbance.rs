@@ -15,12 +15,16 @@ pub struct Disturbance {
     pub scale: f64,
 }
 
+impl Disturbance {
+    pub const DEFAULT: Self = Self {
+        enabled: true,
+        scale: 1.0,
+    };
+}
+
 impl Default for Disturbance {
     fn default() -> Self {
-        Self {
-            enabled: true,
-            scale: 1.0,
-        }
+        Self::DEFAULT
     }
 }
 
@@ -48,7 +52,7 @@ mod tests {
 
     #[test]
     fn profile_is_continuous_at_the_switch() {
-        let d = Disturbance::default();
+        let d = Disturbance::DEFAULT;
         let eps = 1e-9;
         assert!((d.at(SWITCH_TIME - eps) - d.at(SWITCH_TIME + eps)).abs() < 1e-8);
         assert!((d.at(0.0) - 0.2).abs() < 1e-15);

@@ -26,18 +26,22 @@ pub struct PlantParams {
     pub max_substep: f64,
 }
 
-impl Default for PlantParams {
+impl PlantParams {
     /// Section 4: m = 2 kg, g = 9.8 m/s², I_x = I_y = 0.002, I_z = 0.004 kg·m², the physical
     /// saturation limits (see [`Saturation::PHYSICAL`]), disturbance on, RK4 at 0.1 ms.
+    pub const DEFAULT: Self = Self {
+        m: 2.0,
+        g: 9.8,
+        inertia: [0.002, 0.002, 0.004],
+        saturation: Saturation::PHYSICAL,
+        disturbance: Disturbance::DEFAULT,
+        max_substep: 1e-4,
+    };
+}
+
+impl Default for PlantParams {
     fn default() -> Self {
-        Self {
-            m: 2.0,
-            g: 9.8,
-            inertia: [0.002, 0.002, 0.004],
-            saturation: Saturation::PHYSICAL,
-            disturbance: Disturbance::default(),
-            max_substep: 1e-4,
-        }
+        Self::DEFAULT
     }
 }
 
@@ -220,7 +224,7 @@ mod tests {
                 enabled: false,
                 scale: 1.0,
             },
-            ..PlantParams::default()
+            ..PlantParams::DEFAULT
         }
     }
 
@@ -269,7 +273,7 @@ mod tests {
     #[test]
     fn invalid_parameters_are_rejected() {
         let bad = |f: fn(&mut PlantParams)| {
-            let mut p = PlantParams::default();
+            let mut p = PlantParams::DEFAULT;
             f(&mut p);
             Plant::new(p, QuadState::default()).unwrap_err()
         };

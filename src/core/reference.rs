@@ -23,16 +23,20 @@ pub struct Helix {
     pub psi: f64,
 }
 
+impl Helix {
+    pub const DEFAULT: Self = Self {
+        amp_x: 1.0,
+        amp_y: 1.0,
+        omega: 1.0,
+        climb_rate: 1.0,
+        offset: [0.5, -0.5, 0.5],
+        psi: 0.0,
+    };
+}
+
 impl Default for Helix {
     fn default() -> Self {
-        Self {
-            amp_x: 1.0,
-            amp_y: 1.0,
-            omega: 1.0,
-            climb_rate: 1.0,
-            offset: [0.5, -0.5, 0.5],
-            psi: 0.0,
-        }
+        Self::DEFAULT
     }
 }
 
@@ -71,7 +75,7 @@ mod tests {
 
     #[test]
     fn section_4_values_at_zero() {
-        let r = Helix::default().at(0.0);
+        let r = Helix::DEFAULT.at(0.0);
         assert_eq!(r.pos, Vector3::new(0.5, 0.5, 0.5));
         assert_eq!(r.vel, Vector3::new(1.0, 0.0, 1.0));
         assert_eq!(r.acc, Vector3::new(0.0, -1.0, 0.0));
@@ -79,7 +83,7 @@ mod tests {
 
     #[test]
     fn derivatives_match_finite_differences() {
-        let h = Helix::default();
+        let h = Helix::DEFAULT;
         let (t, dt) = (1.3, 1e-6);
         let (a, b) = (h.at(t - dt), h.at(t + dt));
         let v = (b.pos - a.pos) / (2.0 * dt);

@@ -33,8 +33,8 @@ impl Scenario {
     pub fn comparison() -> Self {
         Self {
             name: "comparison",
-            plant: PlantParams::default(),
-            reference: Helix::default(),
+            plant: PlantParams::DEFAULT,
+            reference: Helix::DEFAULT,
             initial: QuadState::default(),
             duration: PAPER_DURATION,
             control_step: CONTROL_STEP,
@@ -47,7 +47,7 @@ impl Scenario {
             name: "printed_limits",
             plant: PlantParams {
                 saturation: Saturation::PAPER_PRINTED,
-                ..PlantParams::default()
+                ..PlantParams::DEFAULT
             },
             ..Self::comparison()
         }

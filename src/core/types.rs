@@ -137,9 +137,13 @@ impl Saturation {
     }
 }
 
+impl Saturation {
+    pub const DEFAULT: Self = Self::PHYSICAL;
+}
+
 impl Default for Saturation {
     fn default() -> Self {
-        Self::PHYSICAL
+        Self::DEFAULT
     }
 }
 

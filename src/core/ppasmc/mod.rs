@@ -58,24 +58,28 @@ pub struct PpasmcParams {
     pub anti_windup_input: AntiWindupInput,
 }
 
+impl PpasmcParams {
+    pub const DEFAULT: Self = Self {
+        loop_params: LoopParams::DEFAULT,
+        rho_0: [1.0, 0.6, 0.6, 0.2, 0.6, 0.6],
+        rho_inf: [0.05, 0.05, 0.05, 0.02, 0.02, 0.02],
+        eta: [2.0, 2.0, 2.0, 1.0, 1.0, 10.0],
+        t_s_position: 1.5,
+        t_s_attitude: 1.0,
+        k_xi: 1.0,
+        c_1: 0.5,
+        c_2: 1.0,
+        compensation: CompensationDenominator::Symmetric,
+        surface: Surface::DEFAULT,
+        reaching_law: ReachingLaw::DEFAULT,
+        rbf: RbfParams::DEFAULT,
+        anti_windup_input: AntiWindupInput::Eq3MeasuredAttitude,
+    };
+}
+
 impl Default for PpasmcParams {
     fn default() -> Self {
-        Self {
-            loop_params: LoopParams::default(),
-            rho_0: [1.0, 0.6, 0.6, 0.2, 0.6, 0.6],
-            rho_inf: [0.05, 0.05, 0.05, 0.02, 0.02, 0.02],
-            eta: [2.0, 2.0, 2.0, 1.0, 1.0, 10.0],
-            t_s_position: 1.5,
-            t_s_attitude: 1.0,
-            k_xi: 1.0,
-            c_1: 0.5,
-            c_2: 1.0,
-            compensation: CompensationDenominator::Symmetric,
-            surface: Surface::default(),
-            reaching_law: ReachingLaw::default(),
-            rbf: RbfParams::default(),
-            anti_windup_input: AntiWindupInput::Eq3MeasuredAttitude,
-        }
+        Self::DEFAULT
     }
 }
 

@@ -32,17 +32,21 @@ pub struct RbfParams {
     pub sigma2: f64,
 }
 
+impl RbfParams {
+    pub const DEFAULT: Self = Self {
+        nodes: 5,
+        centre_span: 1.0,
+        width: 1.0,
+        input: RbfInput::TrackingError,
+        mu: 10.0,
+        sigma1: 1.0,
+        sigma2: 1.0,
+    };
+}
+
 impl Default for RbfParams {
     fn default() -> Self {
-        Self {
-            nodes: 5,
-            centre_span: 1.0,
-            width: 1.0,
-            input: RbfInput::TrackingError,
-            mu: 10.0,
-            sigma1: 1.0,
-            sigma2: 1.0,
-        }
+        Self::DEFAULT
     }
 }
 
@@ -130,7 +134,7 @@ mod tests {
 
     #[test]
     fn hidden_layer_peaks_at_its_centres() {
-        let p = RbfParams::default();
+        let p = RbfParams::DEFAULT;
         let h = p.hidden([0.0, 0.0]);
         assert_eq!(h[2], 1.0);
         assert!(h[1] < 1.0 && (h[1] - h[3]).abs() < 1e-15);
@@ -139,7 +143,7 @@ mod tests {
 
     #[test]
     fn adaptation_converges_to_its_fixed_point_for_constant_s() {
-        let p = RbfParams::default();
+        let p = RbfParams::DEFAULT;
         let h = p.hidden([0.1, -0.2]);
         let mut st = RbfState::default();
         for _ in 0..20000 {

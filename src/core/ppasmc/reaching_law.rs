@@ -32,18 +32,22 @@ pub struct ReachingLaw {
     pub chi: ChiForm,
 }
 
+impl ReachingLaw {
+    pub const DEFAULT: Self = Self {
+        l: 2.0,
+        n: 0.4,
+        delta_exp: 0.01,
+        v: 0.1,
+        delta: 0.5,
+        epsilon: 10.0,
+        gamma: 1.5,
+        chi: ChiForm::Continuous,
+    };
+}
+
 impl Default for ReachingLaw {
     fn default() -> Self {
-        Self {
-            l: 2.0,
-            n: 0.4,
-            delta_exp: 0.01,
-            v: 0.1,
-            delta: 0.5,
-            epsilon: 10.0,
-            gamma: 1.5,
-            chi: ChiForm::Continuous,
-        }
+        Self::DEFAULT
     }
 }
 
@@ -107,7 +111,7 @@ mod tests {
     fn switching_gain_falls_near_the_surface_and_rises_away_from_it() {
         // Section 3.4: near the surface |s| small → r → 1 → switching gain v/r → v (small);
         // far away r → δ → v/r → v/δ (large). Monotone in |s| in between.
-        let law = ReachingLaw::default();
+        let law = ReachingLaw::DEFAULT;
         assert!((law.r(0.0) - 1.0).abs() < 1e-15);
         assert!((law.r(10.0) - law.delta).abs() < 1e-12);
         assert!((law.switching_gain(0.0) - law.v).abs() < 1e-15);
@@ -122,7 +126,7 @@ mod tests {
 
     #[test]
     fn chi_continuous_form_has_no_jump_and_printed_form_does() {
-        let mut law = ReachingLaw::default();
+        let mut law = ReachingLaw::DEFAULT;
         let n = law.n;
         assert!((law.chi(n * (1.0 - 1e-9)) - 1.0).abs() < 1e-6);
         law.chi = ChiForm::Printed;
@@ -132,7 +136,7 @@ mod tests {
 
     #[test]
     fn reaching_law_opposes_s_and_vanishes_at_zero() {
-        let law = ReachingLaw::default();
+        let law = ReachingLaw::DEFAULT;
         assert_eq!(law.s1_dot(0.0), 0.0);
         for &s in &[1e-3, 0.1, 0.5, 3.0] {
             assert!(law.s1_dot(s) < 0.0 && law.s1_dot(-s) > 0.0);
@@ -144,7 +148,7 @@ mod tests {
     fn rejects_delta_outside_its_interval() {
         let law = ReachingLaw {
             delta_exp: 0.5,
-            ..ReachingLaw::default()
+            ..ReachingLaw::DEFAULT
         };
         assert_eq!(law.validate().unwrap_err().name, "Delta");
     }

@@ -19,16 +19,20 @@ pub struct Surface {
     pub q: u32,
 }
 
+impl Surface {
+    pub const DEFAULT: Self = Self {
+        k_s1: 0.1,
+        k_s2: 3.0,
+        k_s3: 5.0,
+        k_s4: 1.0,
+        p: 5,
+        q: 9,
+    };
+}
+
 impl Default for Surface {
     fn default() -> Self {
-        Self {
-            k_s1: 0.1,
-            k_s2: 3.0,
-            k_s3: 5.0,
-            k_s4: 1.0,
-            p: 5,
-            q: 9,
-        }
+        Self::DEFAULT
     }
 }
 
@@ -104,7 +108,7 @@ mod tests {
 
     #[test]
     fn gamma_is_odd_continuous_and_zero_at_zero() {
-        let s = Surface::default();
+        let s = Surface::DEFAULT;
         assert_eq!(s.gamma(0.0), 0.0);
         for &e in &[1e-12, 1e-6, 0.1, 1.0, 3.0] {
             assert!((s.gamma(e) + s.gamma(-e)).abs() < 1e-15);
@@ -114,7 +118,7 @@ mod tests {
 
     #[test]
     fn slope_is_continuous_at_zero_and_matches_finite_differences() {
-        let s = Surface::default();
+        let s = Surface::DEFAULT;
         let at0 = s.gamma_slope(0.0);
         // Linear part k_s1 ln(k_s2) k_s3 at the origin; the terminal part vanishes (eq. (27)).
         assert!((at0 - 0.1 * 3f64.ln() * 5.0).abs() < 1e-12);
@@ -133,13 +137,13 @@ mod tests {
             let s = Surface {
                 p,
                 q,
-                ..Surface::default()
+                ..Surface::DEFAULT
             };
             assert_eq!(s.validate().unwrap_err().name, "p/q", "{p}/{q}");
         }
         let s = Surface {
             k_s2: 1.0,
-            ..Surface::default()
+            ..Surface::DEFAULT
         };
         assert_eq!(s.validate().unwrap_err().name, "k_s2");
     }
