@@ -96,8 +96,9 @@ def main():
 
     np_wall = statistics.median(n["wall_s"] for n in nps)
     rust_s = max(r1["median_s"], r2["median_s"])
+    rust_min = min(r1["min_s"], r2["min_s"])
     print(f"Rust  scenario::run  median {r1['median_s'] * 1e3:8.2f} ms (before), "
-          f"{r2['median_s'] * 1e3:8.2f} ms (after); min {min(r1['min_s'], r2['min_s']) * 1e3:.2f} ms; "
+          f"{r2['median_s'] * 1e3:8.2f} ms (after); min {rust_min * 1e3:.2f} ms; "
           f"{args.rust_reps} reps each")
     print(f"numpy {nps[0]['numpy']:<6} closed loop {np_wall:8.2f} s"
           f" ({'median of ' + str(len(nps)) + ' runs' if len(nps) > 1 else '1 run'})")

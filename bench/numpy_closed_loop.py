@@ -111,7 +111,7 @@ RBF_CENTRES = np.array(
 )
 UZ_MIN = 0.1 * M * G  # floor on U_z in eq. (4), N
 FILTER_OMEGA, FILTER_ZETA = 200.0, 1.0
-G_DIAG = np.array([1.0 / M, 1.0 / M, 1.0 / M, 1.0 / INERTIA[0], 1.0 / INERTIA[1], 1.0 / INERTIA[2]])
+G_DIAG = np.concatenate([np.full(3, 1.0 / M), 1.0 / INERTIA])
 
 
 def beta(t, t_s):
@@ -131,7 +131,9 @@ def beta(t, t_s):
     e = np.exp(t / t_s)
     b = omt * e
     db = e * (-sech2 * du + omt / t_s)
-    ddb = e * (2.0 * sech2 * tanh * du * du - sech2 * ddu - 2.0 * sech2 * du / t_s + omt / (t_s * t_s))
+    ddb = e * (
+        2.0 * sech2 * tanh * du * du - sech2 * ddu - 2.0 * sech2 * du / t_s + omt / (t_s * t_s)
+    )
     return b, db, ddb
 
 
@@ -163,6 +165,12 @@ def s1_dot(s):
     linear = L_GAIN * r / N_EXP ** (1.0 - DELTA_EXP)
     switching = V_GAIN / r
     return -linear * s - switching * chi * np.sign(s)
+
+
+def filter_accel(filt, raw):
+    """q'' = w^2 (r - q) - 2 zeta w q' of the command filters; filt rows [q, q']."""
+    w, z = FILTER_OMEGA, FILTER_ZETA
+    return w * w * (raw - filt[:, 0]) - 2.0 * z * w * filt[:, 1]
 
 
 class Ppasmc:
@@ -266,7 +274,7 @@ class Ppasmc:
         raw_att = np.array([phi_d, theta_d])
         # Command filter output [q, dq, ddq] (at rest on the raw command before the first step).
         filt = self.filt if self.filt is not None else np.column_stack([raw_att, np.zeros(2)])
-        ddq = FILTER_OMEGA * FILTER_OMEGA * (raw_att - filt[:, 0]) - 2.0 * FILTER_ZETA * FILTER_OMEGA * filt[:, 1]
+        ddq = filter_accel(filt, raw_att)
         att_des = (
             np.array([filt[0, 0], filt[1, 0], psi[0]]),
             np.array([filt[0, 1], filt[1, 1], psi[1]]),
@@ -310,7 +318,7 @@ class Ppasmc:
         self.lambda_hat = self.lambda_hat + h * d_lam
         if self.filt is None:
             self.filt = np.column_stack([raw_att, np.zeros(2)])
-        ddq = FILTER_OMEGA * FILTER_OMEGA * (raw_att - self.filt[:, 0]) - 2.0 * FILTER_ZETA * FILTER_OMEGA * self.filt[:, 1]
+        ddq = filter_accel(self.filt, raw_att)
         self.filt = self.filt + h * np.column_stack([self.filt[:, 1], ddq])
 
 

@@ -95,6 +95,27 @@ fn controller_pass<C: Controller>(proto: &C, samples: &[Sample], h: f64) {
     black_box(&c);
 }
 
+/// `output` alone over the recorded sequence, the internal states advanced untimed first (a
+/// controller whose states never move would take other branches).
+fn output_only<C: Controller>(states: &[C], samples: &[Sample]) {
+    for (c, s) in states.iter().zip(samples) {
+        black_box(c.output(s.t, black_box(&s.state), &s.reference));
+    }
+}
+
+/// The controller's state before each sample of the recorded sequence.
+fn controller_states<C: Controller>(proto: &C, samples: &[Sample], h: f64) -> Vec<C> {
+    let mut c = proto.clone();
+    samples
+        .iter()
+        .map(|s| {
+            let before = c.clone();
+            c.advance(s.t, h, &s.state, &s.reference);
+            before
+        })
+        .collect()
+}
+
 /// `Plant::step` over the recorded commands, from the scenario's initial state.
 fn plant_pass(scn: &Scenario, samples: &[Sample], h: f64) {
     let mut plant = Plant::new(scn.plant, scn.initial).expect("default plant is valid");
@@ -208,6 +229,10 @@ fn main() {
 
     let c_pp = measure(REPS, || controller_pass(&ppasmc, &samples, h));
     row("PPASMC output+advance, per step", c_pp, true);
+    let pp_states = controller_states(&ppasmc, &samples, h);
+    let c_pp_out = measure(REPS, || output_only(&pp_states, &samples));
+    drop(pp_states);
+    row("PPASMC output only, per step", c_pp_out, true);
     let c_as = measure(REPS, || controller_pass(&asmc, &samples, h));
     row("ASMC output+advance, per step", c_as, true);
     let c_ap = measure(REPS, || controller_pass(&apid, &samples, h));
@@ -262,17 +287,17 @@ fn main() {
         bare.push(b);
     }
 
-    println!("\nWhere the time goes in scenario::run (20 s, medians):");
+    println!("\nWhere the time goes in scenario::run (20 s; from the minima, the least disturbed by other load):");
     println!(
         "{:<8} {:>10} {:>9} {:>11} {:>9} {:>11} {:>9}",
         "", "total ms", "plant %", "controller %", "ref %", "trace+ck %", "rest %"
     );
     for k in 0..3 {
-        let total = ms(full[k].median);
-        let plant = ms(p.median);
-        let ctrl = ms(ctrl_stats[k].median);
-        let refr = ms(reference.median);
-        let trace = ms(full[k].median) - ms(bare[k].median);
+        let total = ms(full[k].min);
+        let plant = ms(p.min);
+        let ctrl = ms(ctrl_stats[k].min);
+        let refr = ms(reference.min);
+        let trace = ms(full[k].min) - ms(bare[k].min);
         let rest = total - plant - ctrl - refr - trace;
         let pc = |v: f64| 100.0 * v / total;
         println!(
