@@ -57,7 +57,9 @@ pub struct Apid {
     filters: AttitudeFilters,
 }
 
-struct Eval {
+/// One APID sample: outputs and state derivatives.
+#[derive(Debug, Clone)]
+pub struct Sample {
     out: ControlOutput,
     raw: [f64; 2],
 }
@@ -77,7 +79,7 @@ impl Apid {
         &self.params
     }
 
-    fn evaluate(&self, x: &QuadState, r: &ReferenceSample) -> Eval {
+    fn sample(&self, x: &QuadState, r: &ReferenceSample) -> Sample {
         let p = &self.params;
         let lp = &p.loop_params;
         let (g, f) = (lp.g_diag(), lp.drift(x));
@@ -106,7 +108,7 @@ impl Apid {
             uz_floored: cas.attitude.uz_floored,
             ..ControlOutput::default()
         };
-        Eval {
+        Sample {
             out,
             raw: [cas.attitude.phi_d, cas.attitude.theta_d],
         }
@@ -114,12 +116,17 @@ impl Apid {
 }
 
 impl Controller for Apid {
-    fn output(&self, _t: f64, x: &QuadState, r: &ReferenceSample) -> ControlOutput {
-        self.evaluate(x, r).out
+    type Sample = Sample;
+
+    fn evaluate(&self, _t: f64, x: &QuadState, r: &ReferenceSample) -> Sample {
+        self.sample(x, r)
     }
 
-    fn advance(&mut self, _t: f64, h: f64, x: &QuadState, r: &ReferenceSample) {
-        let ev = self.evaluate(x, r);
+    fn output_of(sample: &Sample) -> &ControlOutput {
+        &sample.out
+    }
+
+    fn commit(&mut self, _t: f64, h: f64, ev: &Sample) {
         let p = self.params;
         for i in 0..6 {
             let e = ev.out.error[i];

@@ -60,7 +60,9 @@ pub struct Asmc {
     filters: AttitudeFilters,
 }
 
-struct Eval {
+/// One ASMC sample: outputs and state derivatives.
+#[derive(Debug, Clone)]
+pub struct Sample {
     out: ControlOutput,
     dk: [f64; 6],
     raw: [f64; 2],
@@ -80,7 +82,7 @@ impl Asmc {
         &self.params
     }
 
-    fn evaluate(&self, x: &QuadState, r: &ReferenceSample) -> Eval {
+    fn sample(&self, x: &QuadState, r: &ReferenceSample) -> Sample {
         let p = &self.params;
         let lp = &p.loop_params;
         let (g, f) = (lp.g_diag(), lp.drift(x));
@@ -113,7 +115,7 @@ impl Asmc {
             uz_floored: cas.attitude.uz_floored,
             ..ControlOutput::default()
         };
-        Eval {
+        Sample {
             out,
             dk,
             raw: [cas.attitude.phi_d, cas.attitude.theta_d],
@@ -122,12 +124,17 @@ impl Asmc {
 }
 
 impl Controller for Asmc {
-    fn output(&self, _t: f64, x: &QuadState, r: &ReferenceSample) -> ControlOutput {
-        self.evaluate(x, r).out
+    type Sample = Sample;
+
+    fn evaluate(&self, _t: f64, x: &QuadState, r: &ReferenceSample) -> Sample {
+        self.sample(x, r)
     }
 
-    fn advance(&mut self, _t: f64, h: f64, x: &QuadState, r: &ReferenceSample) {
-        let ev = self.evaluate(x, r);
+    fn output_of(sample: &Sample) -> &ControlOutput {
+        &sample.out
+    }
+
+    fn commit(&mut self, _t: f64, h: f64, ev: &Sample) {
         for (k, dk) in self.k_hat.iter_mut().zip(ev.dk) {
             *k = (*k + h * dk).max(self.params.k_min);
         }

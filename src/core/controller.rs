@@ -61,13 +61,30 @@ pub struct ControlOutput {
 }
 
 /// A sampled flight controller: its outputs depend on the current inputs and its internal
-/// states (direct feedthrough); `advance` integrates the internal states over one interval
-/// with the inputs held.
+/// states (direct feedthrough); its internal states advance over one interval with the inputs
+/// held. One sample is computed once ([`Controller::evaluate`]) and then both read
+/// ([`Controller::output_of`]) and committed ([`Controller::commit`]).
 pub trait Controller: Clone {
-    /// Outputs at time `t` (s) for the plant state `x` and the reference `r`. No state changes.
-    fn output(&self, t: f64, x: &QuadState, r: &ReferenceSample) -> ControlOutput;
-    /// Advances the internal states from `t` to `t + h` with `x` and `r` held.
-    fn advance(&mut self, t: f64, h: f64, x: &QuadState, r: &ReferenceSample);
+    /// Everything one sample computes: the outputs and the internal states' derivatives.
+    type Sample: Clone + Send;
+    /// The sample at time `t` (s) for the plant state `x` and the reference `r`. No state
+    /// changes.
+    fn evaluate(&self, t: f64, x: &QuadState, r: &ReferenceSample) -> Self::Sample;
+    /// The outputs of a sample.
+    fn output_of(sample: &Self::Sample) -> &ControlOutput;
+    /// Advances the internal states from `t` to `t + h` (forward Euler) using `sample`, which
+    /// must come from [`Controller::evaluate`] on the current states.
+    fn commit(&mut self, t: f64, h: f64, sample: &Self::Sample);
     /// Which controller this is.
     fn kind(&self) -> ControllerKind;
+
+    /// The outputs at `t` (evaluates a sample).
+    fn output(&self, t: f64, x: &QuadState, r: &ReferenceSample) -> ControlOutput {
+        *Self::output_of(&self.evaluate(t, x, r))
+    }
+    /// Evaluates and commits in one call.
+    fn advance(&mut self, t: f64, h: f64, x: &QuadState, r: &ReferenceSample) {
+        let s = self.evaluate(t, x, r);
+        self.commit(t, h, &s);
+    }
 }

@@ -172,7 +172,10 @@ impl Plant {
             }
         }
         let u = self.params.saturation.apply(cmd);
-        let n = (h / self.params.max_substep).ceil().max(1.0) as usize;
+        // ⌈h / max_substep⌉, without the extra substep that rounding of e.g. 1.2e-3 / 1e-4
+        // (= 12.000000000000002) would add.
+        let ratio = h / self.params.max_substep;
+        let n = (ratio * (1.0 - 1e-12)).ceil().max(1.0) as usize;
         let dt = h / n as f64;
         let mut s = self.state;
         for k in 0..n {

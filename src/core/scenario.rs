@@ -82,6 +82,17 @@ pub struct Trace {
 }
 
 impl Trace {
+    pub fn with_capacity(n: usize) -> Self {
+        Self {
+            t: Vec::with_capacity(n),
+            state: Vec::with_capacity(n),
+            reference: Vec::with_capacity(n),
+            output: Vec::with_capacity(n),
+            applied: Vec::with_capacity(n),
+            disturbance: Vec::with_capacity(n),
+        }
+    }
+
     /// Tracking error of axis `i` (x, y, z, φ, θ, ψ) against the *reference*: position
     /// against x_d, y_d, z_d; φ, θ against the raw eq. (4) commands; ψ against ψ_d.
     pub fn error(&self, i: usize) -> Vec<f64> {
@@ -124,13 +135,14 @@ pub fn run<C: Controller>(scn: &Scenario, mut ctrl: C) -> Result<Run, super::Par
     let mut plant = Plant::new(scn.plant, scn.initial)?;
     let h = scn.control_step;
     let n = scn.steps();
-    let mut tr = Trace::default();
+    let mut tr = Trace::with_capacity(n);
     let mut outcome = Outcome::Completed;
     for k in 0..n {
         let t = k as f64 * h;
         let x = *plant.state();
         let r = scn.reference.at(t);
-        let y = ctrl.output(t, &x, &r);
+        let sample = ctrl.evaluate(t, &x, &r);
+        let y = *C::output_of(&sample);
         if !y.command.to_array().iter().all(|v| v.is_finite()) {
             outcome = Outcome::Stopped {
                 t,
@@ -151,7 +163,7 @@ pub fn run<C: Controller>(scn: &Scenario, mut ctrl: C) -> Result<Run, super::Par
         tr.output.push(y);
         tr.applied.push(*plant.applied());
         tr.disturbance.push(plant.disturbance());
-        ctrl.advance(t, h, &x, &r);
+        ctrl.commit(t, h, &sample);
     }
     Ok(Run { trace: tr, outcome })
 }

@@ -154,8 +154,9 @@ struct ChannelEval {
     d_rbf: RbfState,
 }
 
-/// A whole sample: the output and every state derivative.
-struct Eval {
+/// A whole PPASMC sample: the output and every state derivative.
+#[derive(Debug, Clone)]
+pub struct Sample {
     out: ControlOutput,
     e1_0: [f64; 6],
     raw_attitude: [f64; 2],
@@ -249,7 +250,7 @@ impl Ppasmc {
         }
     }
 
-    fn evaluate(&self, t: f64, x: &QuadState, r: &ReferenceSample) -> Eval {
+    fn sample(&self, t: f64, x: &QuadState, r: &ReferenceSample) -> Sample {
         let p = &self.params;
         let lp = &p.loop_params;
         let g = lp.g_diag();
@@ -310,7 +311,7 @@ impl Ppasmc {
             envelope_violation: ch.iter().any(|c| c.violated),
             uz_floored: cas.attitude.uz_floored,
         };
-        Eval {
+        Sample {
             out,
             e1_0,
             raw_attitude: [cas.attitude.phi_d, cas.attitude.theta_d],
@@ -321,12 +322,17 @@ impl Ppasmc {
 }
 
 impl Controller for Ppasmc {
-    fn output(&self, t: f64, x: &QuadState, r: &ReferenceSample) -> ControlOutput {
-        self.evaluate(t, x, r).out
+    type Sample = Sample;
+
+    fn evaluate(&self, t: f64, x: &QuadState, r: &ReferenceSample) -> Sample {
+        self.sample(t, x, r)
     }
 
-    fn advance(&mut self, t: f64, h: f64, x: &QuadState, r: &ReferenceSample) {
-        let ev = self.evaluate(t, x, r);
+    fn output_of(sample: &Sample) -> &ControlOutput {
+        &sample.out
+    }
+
+    fn commit(&mut self, t: f64, h: f64, ev: &Sample) {
         if self.start.is_none() {
             self.start = Some(Start {
                 t0: t,

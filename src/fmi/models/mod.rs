@@ -4,11 +4,22 @@
 
 use super::model::ModelEntry;
 
+pub mod controllers;
 pub mod passthrough;
+pub mod plant;
+pub mod reference;
+pub(crate) mod table;
 
 /// Every FMU this library serves; `fmi2Instantiate` picks one by GUID, the generator and the
 /// packager iterate over it.
-pub static MODELS: &[ModelEntry] = &[ModelEntry::of::<passthrough::Passthrough>()];
+pub static MODELS: &[ModelEntry] = &[
+    ModelEntry::of::<plant::PlantFmu>(),
+    ModelEntry::of::<controllers::PpasmcFmu>(),
+    ModelEntry::of::<controllers::AsmcFmu>(),
+    ModelEntry::of::<controllers::ApidFmu>(),
+    ModelEntry::of::<reference::HelixFmu>(),
+    ModelEntry::of::<passthrough::Passthrough>(),
+];
 
 /// The entry whose GUID is `guid`.
 pub fn by_guid(guid: &str) -> Option<&'static ModelEntry> {
