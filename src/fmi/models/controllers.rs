@@ -19,6 +19,7 @@ use crate::fmi::variable::{ValueReference, VarType, Variability, Variable};
 use nalgebra::Vector3;
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
 use std::cell::RefCell;
+use std::collections::BTreeMap;
 
 /// A core controller the adapter can build from its parameters.
 pub trait TunedController: Controller + Serialize + DeserializeOwned + Send + 'static {
@@ -64,8 +65,9 @@ pub struct ControllerFmu<C: TunedController> {
     ctrl: Option<C>,
     /// Time of the inputs, s (the last communication point).
     time: f64,
-    /// An option parameter that was set to a value outside its range.
-    bad_option: Option<String>,
+    /// Option parameters last set to a value outside their range: name → message. A later
+    /// valid value of the same option removes its entry.
+    bad_options: BTreeMap<String, String>,
     /// The sample for the current inputs and states, computed on first use.
     #[serde(skip)]
     cache: RefCell<Option<C::Sample>>,
@@ -79,7 +81,7 @@ impl<C: TunedController> ControllerFmu<C> {
             r: [0.0; 12],
             ctrl: None,
             time: 0.0,
-            bad_option: None,
+            bad_options: BTreeMap::new(),
             cache: RefCell::new(None),
         }
     }
@@ -127,7 +129,7 @@ impl<C: TunedController> ControllerFmu<C> {
     }
 
     fn init(&mut self) -> Result<(), String> {
-        if let Some(e) = &self.bad_option {
+        if let Some(e) = self.bad_options.values().next() {
             return Err(e.clone());
         }
         self.ctrl = Some(C::build(&self.params).map_err(|e| e.to_string())?);
@@ -164,12 +166,15 @@ impl<C: TunedController> ControllerFmu<C> {
         T: Copy,
     {
         match usize::try_from(v).ok().and_then(|i| choices.get(i)) {
-            Some(&c) => set(&mut self.params, c),
+            Some(&c) => {
+                set(&mut self.params, c);
+                self.bad_options.remove(name);
+            }
             None => {
-                self.bad_option = Some(format!(
-                    "{name} must be in 0..={}, got {v}",
-                    choices.len() - 1
-                ))
+                self.bad_options.insert(
+                    name.to_string(),
+                    format!("{name} must be in 0..={}, got {v}", choices.len() - 1),
+                );
             }
         }
     }
