@@ -7,14 +7,14 @@ VPY := $(VENV)/bin/python
 CARGO_TARGET_DIR ?= target
 export CARGO_TARGET_DIR
 
-.PHONY: paper test test-rust test-python bench fmus venv clean
+.PHONY: paper test test-rust test-python bench fmus venv clean native-metrics test-c
 
 ## The paper's scenario: native run (Tables 1-2, convergence, printed limits, out/metrics.json).
 paper: fmus
 	cargo run --release --bin paper -- out
 
 ## Every test: formatting, lints, Rust unit and integration tests, Python tests on the FMUs.
-test: test-rust test-python
+test: fmus test-rust test-python test-c
 
 test-rust:
 	cargo fmt --all -- --check
@@ -23,6 +23,21 @@ test-rust:
 
 test-python: fmus venv
 	$(VPY) -m pytest -q tests/python
+
+## C API (src/capi, include/quadfmu.h): examples/c/closed_loop.c built with -Werror against
+## the library of `make fmus`, run, and its figures compared with the native run (1e-9 rel.).
+QF_OUT = $(abspath $(CARGO_TARGET_DIR))
+native-metrics:
+	mkdir -p $(QF_OUT)/native
+	cargo run --release --bin paper -- $(QF_OUT)/native > $(QF_OUT)/native/paper.log
+
+test-c: fmus native-metrics
+	mkdir -p $(QF_OUT)/c
+	gcc -std=c11 -O2 -Wall -Wextra -Werror -Iinclude -Iexamples/c examples/c/closed_loop.c \
+	  -L$(QF_OUT)/release -Wl,-rpath,$(QF_OUT)/release -lquadfmu -lm -o $(QF_OUT)/c/closed_loop
+	$(QF_OUT)/c/closed_loop > $(QF_OUT)/c/closed_loop.json
+	$(PYTHON) examples/c/compare_metrics.py $(QF_OUT)/native/metrics.json \
+	  $(QF_OUT)/c/closed_loop.json --label "C API (examples/c/closed_loop.c)"
 
 bench:
 	cargo bench --bench closed_loop
