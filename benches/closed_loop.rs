@@ -84,13 +84,14 @@ fn record(scn: &Scenario) -> Vec<Sample> {
         .collect()
 }
 
-/// `output` + `advance` of a fresh controller over the recorded sequence.
+/// `evaluate` + `commit` (one sample, as the closed loop uses it) of a fresh controller over
+/// the recorded sequence.
 fn controller_pass<C: Controller>(proto: &C, samples: &[Sample], h: f64) {
     let mut c = proto.clone();
     for s in samples {
-        let y = c.output(s.t, black_box(&s.state), &s.reference);
-        black_box(&y);
-        c.advance(s.t, h, &s.state, &s.reference);
+        let smp = c.evaluate(s.t, black_box(&s.state), &s.reference);
+        black_box(C::output_of(&smp));
+        c.commit(s.t, h, &smp);
     }
     black_box(&c);
 }
@@ -128,7 +129,7 @@ fn plant_pass(scn: &Scenario, samples: &[Sample], h: f64) {
 }
 
 /// The closed loop of `scenario::run` without the trace recording and without the checks that
-/// only decide when to stop (same sequence: output, plant step, advance).
+/// only decide when to stop (same sequence: evaluate, plant step, commit).
 fn loop_without_trace<C: Controller>(scn: &Scenario, proto: &C) {
     let mut ctrl = proto.clone();
     let mut plant = Plant::new(scn.plant, scn.initial).expect("default plant is valid");
@@ -137,11 +138,11 @@ fn loop_without_trace<C: Controller>(scn: &Scenario, proto: &C) {
         let t = k as f64 * h;
         let x = *plant.state();
         let r = scn.reference.at(t);
-        let y = ctrl.output(t, &x, &r);
+        let smp = ctrl.evaluate(t, &x, &r);
         plant
-            .step(t, h, &y.command)
+            .step(t, h, &C::output_of(&smp).command)
             .expect("the closed loop stays sane");
-        ctrl.advance(t, h, &x, &r);
+        ctrl.commit(t, h, &smp);
     }
     black_box(plant.state());
 }
@@ -228,15 +229,15 @@ fn main() {
     };
 
     let c_pp = measure(REPS, || controller_pass(&ppasmc, &samples, h));
-    row("PPASMC output+advance, per step", c_pp, true);
+    row("PPASMC evaluate+commit, per step", c_pp, true);
     let pp_states = controller_states(&ppasmc, &samples, h);
     let c_pp_out = measure(REPS, || output_only(&pp_states, &samples));
     drop(pp_states);
-    row("PPASMC output only, per step", c_pp_out, true);
+    row("PPASMC evaluate only, per step", c_pp_out, true);
     let c_as = measure(REPS, || controller_pass(&asmc, &samples, h));
-    row("ASMC output+advance, per step", c_as, true);
+    row("ASMC evaluate+commit, per step", c_as, true);
     let c_ap = measure(REPS, || controller_pass(&apid, &samples, h));
-    row("APID output+advance, per step", c_ap, true);
+    row("APID evaluate+commit, per step", c_ap, true);
     let p = measure(REPS, || plant_pass(&scn, &samples, h));
     row(
         &format!("Plant::step 1 ms ({substeps} RK4 substeps), per step"),

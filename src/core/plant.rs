@@ -132,10 +132,14 @@ impl Plant {
         self.disturbance
     }
 
-    /// Right-hand side of eq. (1) with the inputs already saturated.
+    /// Right-hand side of eq. (1) at time `t` with the inputs already saturated.
     pub fn derivative(&self, t: f64, s: &QuadState, u: &Command) -> QuadState {
+        self.rhs(self.params.disturbance.at(t), s, u)
+    }
+
+    /// Right-hand side of eq. (1) with the disturbance value `d` already evaluated.
+    fn rhs(&self, d: f64, s: &QuadState, u: &Command) -> QuadState {
         let p = &self.params;
-        let d = p.disturbance.at(t);
         let (sf, cf) = s.att.x.sin_cos();
         let (st, ct) = s.att.y.sin_cos();
         let (sp, cp) = s.att.z.sin_cos();
@@ -178,8 +182,14 @@ impl Plant {
         let n = (ratio * (1.0 - 1e-12)).ceil().max(1.0) as usize;
         let dt = h / n as f64;
         let mut s = self.state;
+        let dist = &self.params.disturbance;
+        // The disturbance at the end of a substep is the one at the start of the next.
+        let mut d_start = dist.at(t);
         for k in 0..n {
-            s = self.rk4(t + k as f64 * dt, dt, &s, &u);
+            let tk = t + k as f64 * dt;
+            let d = [d_start, dist.at(tk + 0.5 * dt), dist.at(tk + dt)];
+            s = self.rk4(dt, d, &s, &u);
+            d_start = d[2];
         }
         let sane = s
             .to_array()
@@ -197,17 +207,18 @@ impl Plant {
         Ok(())
     }
 
-    fn rk4(&self, t: f64, dt: f64, s: &QuadState, u: &Command) -> QuadState {
+    /// One RK4 substep of length `dt`; `d` is the disturbance at its start, middle and end.
+    fn rk4(&self, dt: f64, d: [f64; 3], s: &QuadState, u: &Command) -> QuadState {
         let add = |a: &QuadState, k: &QuadState, c: f64| QuadState {
             pos: a.pos + k.pos * c,
             att: a.att + k.att * c,
             vel: a.vel + k.vel * c,
             rate: a.rate + k.rate * c,
         };
-        let k1 = self.derivative(t, s, u);
-        let k2 = self.derivative(t + 0.5 * dt, &add(s, &k1, 0.5 * dt), u);
-        let k3 = self.derivative(t + 0.5 * dt, &add(s, &k2, 0.5 * dt), u);
-        let k4 = self.derivative(t + dt, &add(s, &k3, dt), u);
+        let k1 = self.rhs(d[0], s, u);
+        let k2 = self.rhs(d[1], &add(s, &k1, 0.5 * dt), u);
+        let k3 = self.rhs(d[1], &add(s, &k2, 0.5 * dt), u);
+        let k4 = self.rhs(d[2], &add(s, &k3, dt), u);
         QuadState {
             pos: s.pos + (k1.pos + 2.0 * k2.pos + 2.0 * k3.pos + k4.pos) * (dt / 6.0),
             att: s.att + (k1.att + 2.0 * k2.att + 2.0 * k3.att + k4.att) * (dt / 6.0),

@@ -164,6 +164,14 @@ pub struct Sample {
     d_xi: [f64; 6],
 }
 
+/// Parameter functions every channel of a sample uses, computed once per sample.
+struct Constants {
+    /// `n^{1−Δ}` of eq. (20).
+    n_pow: f64,
+    /// `ln k_s2` of eq. (25).
+    ln_k_s2: f64,
+}
+
 /// The desired value of one axis and its first two derivatives.
 type Desired = [f64; 3];
 
@@ -186,8 +194,9 @@ impl Ppasmc {
     #[allow(clippy::too_many_arguments)]
     fn channel(
         &self,
+        k: &Constants,
         i: usize,
-        tau: f64,
+        beta: [f64; 3],
         x1: f64,
         x2: f64,
         desired: Desired,
@@ -197,14 +206,8 @@ impl Ppasmc {
     ) -> ChannelEval {
         let p = &self.params;
         let st = &self.channels[i];
-        let t_s = if i < 3 {
-            p.t_s_position
-        } else {
-            p.t_s_attitude
-        };
         let e1 = x1 - desired[0];
         let de1 = x2 - desired[1];
-        let beta = offset::beta(tau, t_s);
         // Eq. (6) and its derivative.
         let e_n = e1 - e1_0 * beta[0];
         let de_n = de1 - e1_0 * beta[1];
@@ -219,8 +222,8 @@ impl Ppasmc {
         // Eq. (24) and the surface (25).
         let e2 = de_n - tr.c + eta * tr.e_rho;
         let sf = &p.surface;
-        let gamma = sf.gamma(tr.e_rho);
-        let d_gamma = sf.gamma_slope(tr.e_rho) * tr.de_rho;
+        let (gamma, slope) = sf.gamma_and_slope_with(tr.e_rho, k.ln_k_s2);
+        let d_gamma = slope * tr.de_rho;
         let s = gamma + e2 + sf.k_s4 * st.xi;
         // Observer (15)–(18).
         let xr = match p.rbf.input {
@@ -228,10 +231,9 @@ impl Ppasmc {
             RbfInput::TransformedError => [tr.e_rho, tr.de_rho],
         };
         let h: [f64; MAX_NODES] = p.rbf.hidden(xr);
-        let d_hat = st.rbf.estimate(&p.rbf, &h, s);
-        let d_rbf = st.rbf.derivative(&p.rbf, &h, s);
+        let (d_hat, d_rbf) = st.rbf.estimate_and_derivative(&p.rbf, &h, s);
         // Control law (30).
-        let s1_dot = p.reaching_law.s1_dot(s);
+        let s1_dot = p.reaching_law.s1_dot_with(s, k.n_pow);
         let u = (-tr.a * tr.e_rho - d_gamma - f - d_hat + desired[2] + e1_0 * beta[2] + tr.dc
             - eta * tr.de_rho
             + sf.k_s4 * p.k_xi * st.xi
@@ -257,13 +259,32 @@ impl Ppasmc {
         let f = lp.drift(x);
         let (x1, x2) = (x.x1(), x.x2());
         let tau = self.start.map_or(0.0, |s| t - s.t0);
+        let k = Constants {
+            n_pow: p.reaching_law.n.powf(1.0 - p.reaching_law.delta_exp),
+            ln_k_s2: p.surface.k_s2.ln(),
+        };
+        // β of eq. (7) is the same for the three channels of a stage.
+        let beta = [
+            offset::beta(tau, p.t_s_position),
+            offset::beta(tau, p.t_s_attitude),
+        ];
         let mut e1_0 = self.start.map_or([0.0; 6], |s| s.e1_0);
         let mut ch: [Option<ChannelEval>; 6] = [None; 6];
         let cas = cascade::cascade(lp, &self.filters, r, |i, desired| {
             if self.start.is_none() {
                 e1_0[i] = x1[i] - desired[0];
             }
-            let c = self.channel(i, tau, x1[i], x2[i], desired, e1_0[i], f[i], g[i]);
+            let c = self.channel(
+                &k,
+                i,
+                beta[i / 3],
+                x1[i],
+                x2[i],
+                desired,
+                e1_0[i],
+                f[i],
+                g[i],
+            );
             ch[i] = Some(c);
             c.u
         });

@@ -51,7 +51,7 @@ impl Default for RbfParams {
 }
 
 /// Most hidden nodes a network may have.
-pub const MAX_NODES: usize = 16;
+pub const MAX_NODES: usize = 9;
 
 impl RbfParams {
     pub fn validate(&self) -> Result<(), ParamError> {
@@ -102,22 +102,30 @@ pub struct RbfState {
 impl RbfState {
     /// `d̂ = ŵ_rᵀ h_r + λ̂ tanh(μ s)` (eqs. (17)–(18)).
     pub fn estimate(&self, p: &RbfParams, h: &[f64; MAX_NODES], s: f64) -> f64 {
-        let wh: f64 = self.w_hat[..p.nodes]
-            .iter()
-            .zip(&h[..p.nodes])
-            .map(|(w, h)| w * h)
-            .sum();
-        wh + self.lambda_hat * (p.mu * s).tanh()
+        self.estimate_and_derivative(p, h, s).0
     }
 
     /// Eq. (32): `ŵ̇ = σ1 (s h_r − ŵ)`, `λ̂̇ = σ2 (s tanh(μ s) − λ̂)`.
     pub fn derivative(&self, p: &RbfParams, h: &[f64; MAX_NODES], s: f64) -> RbfState {
+        self.estimate_and_derivative(p, h, s).1
+    }
+
+    /// d̂ of eqs. (17)–(18) and the adaptation (32) together (they share `tanh(μ s)`).
+    pub fn estimate_and_derivative(
+        &self,
+        p: &RbfParams,
+        h: &[f64; MAX_NODES],
+        s: f64,
+    ) -> (f64, RbfState) {
+        let th = (p.mu * s).tanh();
         let mut d = RbfState::default();
+        let mut wh = 0.0;
         for ((dw, w), h) in d.w_hat.iter_mut().zip(&self.w_hat).zip(h).take(p.nodes) {
+            wh += w * h;
             *dw = p.sigma1 * (s * h - w);
         }
-        d.lambda_hat = p.sigma2 * (s * (p.mu * s).tanh() - self.lambda_hat);
-        d
+        d.lambda_hat = p.sigma2 * (s * th - self.lambda_hat);
+        (wh + self.lambda_hat * th, d)
     }
 
     pub fn add_scaled(&mut self, d: &RbfState, h: f64) {

@@ -92,6 +92,11 @@ impl ReachingLaw {
 
     /// `ṡ1 = −(l r/n^{1−Δ}) s − (v/r) χ(s) sgn(s)` (eq. (20)).
     pub fn s1_dot(&self, s: f64) -> f64 {
+        self.s1_dot_with(s, self.n.powf(1.0 - self.delta_exp))
+    }
+
+    /// [`ReachingLaw::s1_dot`] with `n^{1−Δ}` computed once by the caller.
+    pub fn s1_dot_with(&self, s: f64, n_pow: f64) -> f64 {
         let sgn = if s > 0.0 {
             1.0
         } else if s < 0.0 {
@@ -99,7 +104,9 @@ impl ReachingLaw {
         } else {
             0.0
         };
-        -self.linear_gain(s) * s - self.switching_gain(s) * self.chi(s) * sgn
+        let r = self.r(s);
+        let linear = self.l * r / n_pow;
+        -linear * s - self.v / r * self.chi(s) * sgn
     }
 }
 

@@ -67,31 +67,46 @@ impl Surface {
     /// Γ of eq. (25): `k_s1 ln[k_s2 cosh(e_ρ^{p/q})] tanh(k_s3 e_ρ)`, with the real odd root
     /// `e^{p/q} = sgn(e)|e|^{p/q}`.
     pub fn gamma(&self, e: f64) -> f64 {
-        let w = e.signum() * e.abs().powf(self.ratio());
-        self.k_s1 * ln_k_cosh(self.k_s2, w) * (self.k_s3 * e).tanh()
+        self.gamma_and_slope(e).0
     }
 
-    /// dΓ/de_ρ by the chain rule of eq. (25) (eq. (26) prints the exponent (p − 1)/q, which is
-    /// not the chain rule; see docs/paper-notes.md). The first term contains
-    /// `|e|^{p/q − 1}`, singular alone, but multiplied by `tanh(e^{p/q}) tanh(k_s3 e)` it
-    /// behaves like `|e|^{2p/q}` and is 0 at e = 0 (eq. (27)).
+    /// dΓ/de_ρ (see [`Surface::gamma_and_slope`]).
     pub fn gamma_slope(&self, e: f64) -> f64 {
+        self.gamma_and_slope(e).1
+    }
+
+    /// Γ and dΓ/de_ρ, the latter by the chain rule of eq. (25) (eq. (26) prints the exponent
+    /// (p − 1)/q, which is not the chain rule; see docs/paper-notes.md). The first term of
+    /// the slope contains `|e|^{p/q − 1}`, singular alone, but multiplied by
+    /// `tanh(e^{p/q}) tanh(k_s3 e)` it behaves like `|e|^{2p/q}` and is 0 at e = 0 (eq. (27)).
+    pub fn gamma_and_slope(&self, e: f64) -> (f64, f64) {
+        self.gamma_and_slope_with(e, self.k_s2.ln())
+    }
+
+    /// [`Surface::gamma_and_slope`] with `ln k_s2` computed once by the caller.
+    pub fn gamma_and_slope_with(&self, e: f64, ln_k_s2: f64) -> (f64, f64) {
         let k = self.ratio();
-        let w = e.signum() * e.abs().powf(k);
+        let a = e.abs();
+        let w_abs = a.powf(k);
+        let w = e.signum() * w_abs;
         let th3 = (self.k_s3 * e).tanh();
+        let ln_cosh = ln_k_cosh(ln_k_s2, w);
+        // |e|^{p/q − 1} = |e|^{p/q}/|e| for e ≠ 0.
         let terminal = if e == 0.0 {
             0.0
         } else {
-            w.tanh() * k * e.abs().powf(k - 1.0) * th3
+            w.tanh() * k * (w_abs / a) * th3
         };
-        self.k_s1 * (terminal + ln_k_cosh(self.k_s2, w) * self.k_s3 * (1.0 - th3 * th3))
+        let gamma = self.k_s1 * ln_cosh * th3;
+        let slope = self.k_s1 * (terminal + ln_cosh * self.k_s3 * (1.0 - th3 * th3));
+        (gamma, slope)
     }
 }
 
-/// `ln(k cosh w)` without overflow for large |w|.
-fn ln_k_cosh(k: f64, w: f64) -> f64 {
+/// `ln(k cosh w)` from `ln k`, without overflow for large |w|.
+fn ln_k_cosh(ln_k: f64, w: f64) -> f64 {
     let a = w.abs();
-    k.ln() + a + (-2.0 * a).exp().ln_1p() - std::f64::consts::LN_2
+    ln_k + a + (-2.0 * a).exp().ln_1p() - std::f64::consts::LN_2
 }
 
 fn gcd(a: u32, b: u32) -> u32 {
