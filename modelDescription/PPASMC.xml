@@ -1283,7 +1283,7 @@
     <ScalarVariable
       name="rbf_nodes"
       valueReference="123"
-      description="Number of RBF hidden nodes (1..16; not in the paper)"
+      description="Number of RBF hidden nodes (1..9; not in the paper)"
       causality="parameter"
       variability="fixed"
       initial="exact">
