@@ -7,11 +7,19 @@ VPY := $(VENV)/bin/python
 CARGO_TARGET_DIR ?= target
 export CARGO_TARGET_DIR
 
-.PHONY: paper test test-rust test-python bench fmus venv clean native-metrics test-c
+.PHONY: paper docs test test-rust test-python bench fmus venv clean native-metrics test-c
 
-## The paper's scenario: native run (Tables 1-2, convergence, printed limits, out/metrics.json).
-paper: fmus
-	cargo run --release --bin paper -- out
+## The paper's scenarios through the FMUs with fmpy (Tables 1-2, convergence, printed limits,
+## out/metrics.json, figures out/fig*.png), cross-checked against the native run in out/native.
+paper: fmus venv
+	mkdir -p out/native
+	@echo "+ native run: cargo run --release --bin paper -- out/native (log: out/native/paper.log)"
+	cargo run --release --bin paper -- out/native > out/native/paper.log
+	PYTHONPATH=python $(VPY) -m quadfmu out --native out/native/metrics.json
+
+## docs/fmus.md, generated from modelDescription/*.xml.
+docs: venv
+	PYTHONPATH=python $(VPY) -m quadfmu.fmudocs modelDescription docs/fmus.md
 
 ## Every test: formatting, lints, Rust unit and integration tests, Python tests on the FMUs.
 test: fmus test-rust test-python test-c

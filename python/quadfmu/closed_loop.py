@@ -11,10 +11,11 @@ from __future__ import annotations
 import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Dict, List, Mapping, Optional, Sequence
+from typing import Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
 
 from .metrics import TableMetrics, table_metrics
@@ -48,6 +49,14 @@ class Fmu:
         """Value references of ``names`` (KeyError names the unknown one)."""
         return [self.vars[n].valueReference for n in names]
 
+    def outputs(self) -> List[str]:
+        """Names of the FMU's outputs, in the order of the model description."""
+        return [v.name for v in self.md.modelVariables if v.causality == "output"]
+
+    def reader(self, names: Sequence[str]) -> "OutputReader":
+        """A reader of ``names`` (Real and Boolean variables) as one float row per call."""
+        return OutputReader(self, names)
+
     def set_parameters(self, values: Mapping[str, float]) -> None:
         """Set parameters by name, each with the setter of its declared type."""
         for name, value in values.items():
@@ -62,13 +71,51 @@ class Fmu:
                 raise TypeError(f"{name}: unsupported type {var.type}")
 
     def initialize(self) -> None:
+        """Enter and exit initialization mode (parameters must be set before)."""
         self.slave.enterInitializationMode()
         self.slave.exitInitializationMode()
 
     def close(self) -> None:
+        """Terminate, free the instance and remove the unzipped FMU."""
         self.slave.terminate()
         self.slave.freeInstance()
         shutil.rmtree(self.unzipdir, ignore_errors=True)
+
+
+class OutputReader:
+    """Reads a fixed list of Real and Boolean variables of one FMU into a float row.
+
+    Real and Boolean variables have separate value-reference spaces in FMI 2.0, so each type
+    is read with its own getter; Booleans come back as 0.0 / 1.0.
+    """
+
+    def __init__(self, fmu: Fmu, names: Sequence[str]):
+        self.names = list(names)
+        self._real: List[Tuple[int, int]] = []
+        self._bool: List[Tuple[int, int]] = []
+        for i, name in enumerate(self.names):
+            var = fmu.vars[name]
+            if var.type == "Real":
+                self._real.append((i, var.valueReference))
+            elif var.type == "Boolean":
+                self._bool.append((i, var.valueReference))
+            else:
+                raise TypeError(f"{name}: cannot record a variable of type {var.type}")
+        self._slave = fmu.slave
+        self._ri = [i for i, _ in self._real]
+        self._rv = [v for _, v in self._real]
+        self._bi = [i for i, _ in self._bool]
+        self._bv = [v for _, v in self._bool]
+
+    def __bool__(self) -> bool:
+        return bool(self.names)
+
+    def read_into(self, row: np.ndarray) -> None:
+        """Fill ``row`` (length ``len(names)``) with the current values."""
+        if self._rv:
+            row[self._ri] = self._slave.getReal(self._rv)
+        if self._bv:
+            row[self._bi] = self._slave.getBoolean(self._bv)
 
 
 @dataclass
@@ -82,6 +129,19 @@ class ClosedLoopResult:
     reference: np.ndarray  #: one column per name of REFERENCE
     outputs: Dict[str, np.ndarray] = field(default_factory=dict)  #: recorded controller outputs
     plant_outputs: Dict[str, np.ndarray] = field(default_factory=dict)  #: recorded plant outputs
+    #: None if the run reached its end; else (t, reason) of the step an FMU refused
+    #: (only with ``stop_on_error=True``; the samples end before that step).
+    stopped: Optional[Tuple[float, str]] = None
+    #: The parameters the run was started with, by FMU (``plant``, ``controller``, ``reference``).
+    parameters: Dict[str, Dict[str, float]] = field(default_factory=dict)
+
+    def state(self, name: str) -> np.ndarray:
+        """The samples of plant state ``name`` (one of STATES)."""
+        return self.states[:, STATES.index(name)]
+
+    def ref(self, name: str) -> np.ndarray:
+        """The samples of reference output ``name`` (one of REFERENCE)."""
+        return self.reference[:, REFERENCE.index(name)]
 
     def errors(self) -> np.ndarray:
         """Tracking errors of x, y, z (m) and psi (rad) against the reference (columns)."""
@@ -110,15 +170,18 @@ def run_closed_loop(
     record_outputs: Sequence[str] = (),
     record_plant: Sequence[str] = (),
     progress: bool = False,
+    stop_on_error: bool = False,
 ) -> ClosedLoopResult:
     """Run the paper's closed loop through the three FMUs.
 
     ``controller`` is one of PPASMC, ASMC, APID. Parameters are given by FMU variable name.
     When the plant's saturation limits are changed, the same limits should normally be given
     to the controller too (``U1_min`` ...), as in the Rust scenarios.
-    ``record_outputs`` names extra controller outputs to record (e.g. ``"lower_x"``).
-    Raises ``fmpy.fmi2.FMICallException`` if an FMU refuses a call (e.g. the vehicle left
-    the sane region).
+    ``record_outputs`` names extra controller outputs to record (e.g. ``"lower_x"``, or a
+    Boolean such as ``"sat_U1"``, recorded as 0/1); ``record_plant`` the same for the plant
+    (e.g. ``"disturbance"``). Raises ``fmpy.fmi1.FMICallException`` if an FMU refuses a call
+    (e.g. the vehicle left the sane region), unless ``stop_on_error`` is true: then the run
+    ends there, like the native run, and the result's ``stopped`` says when and why.
     """
     if controller not in CONTROLLERS:
         raise ValueError(f"controller must be one of {CONTROLLERS}, got {controller!r}")
@@ -136,17 +199,18 @@ def run_closed_loop(
         vr_ref, vr_state = ref.vrs(REFERENCE), plant.vrs(STATES)
         vr_ctl_in = ctl.vrs(STATES + REFERENCE)
         vr_ctl_out = ctl.vrs(COMMANDS)
-        vr_rec = ctl.vrs(record_outputs)
+        vr_rec = ctl.reader(record_outputs)
         vr_plant_in = plant.vrs(COMMANDS)
-        vr_plant_rec = plant.vrs(record_plant)
+        vr_plant_rec = plant.reader(record_plant)
 
         n = int(round(duration / step))
         t = np.empty(n)
         states = np.empty((n, len(STATES)))
         reference = np.empty((n, len(REFERENCE)))
-        rec = np.empty((n, len(vr_rec)))
-        prec = np.empty((n, len(vr_plant_rec)))
+        rec = np.empty((n, len(record_outputs)))
+        prec = np.empty((n, len(record_plant)))
         report = max(n // 10, 1)
+        stopped: Optional[Tuple[float, str]] = None
         for k in range(n):
             tk = k * step
             r = ref.slave.getReal(vr_ref)
@@ -154,14 +218,22 @@ def run_closed_loop(
             ctl.slave.setReal(vr_ctl_in, x + r)
             u = ctl.slave.getReal(vr_ctl_out)
             if vr_rec:
-                rec[k] = ctl.slave.getReal(vr_rec)
+                vr_rec.read_into(rec[k])
             plant.slave.setReal(vr_plant_in, u)
             if vr_plant_rec:
-                prec[k] = plant.slave.getReal(vr_plant_rec)
+                vr_plant_rec.read_into(prec[k])
             t[k], states[k], reference[k] = tk, x, r
-            plant.slave.doStep(currentCommunicationPoint=tk, communicationStepSize=step)
-            ctl.slave.doStep(currentCommunicationPoint=tk, communicationStepSize=step)
-            ref.slave.doStep(currentCommunicationPoint=tk, communicationStepSize=step)
+            try:
+                plant.slave.doStep(currentCommunicationPoint=tk, communicationStepSize=step)
+                ctl.slave.doStep(currentCommunicationPoint=tk, communicationStepSize=step)
+                ref.slave.doStep(currentCommunicationPoint=tk, communicationStepSize=step)
+            except FMICallException as exc:
+                if not stop_on_error:
+                    raise
+                stopped = (tk, str(exc))
+                t, states, reference = t[:k], states[:k], reference[:k]
+                rec, prec = rec[:k], prec[:k]
+                break
             if progress and k % report == 0:
                 print(f"  {controller}: t = {tk:5.2f} s of {duration:g} s", flush=True)
         return ClosedLoopResult(
@@ -172,6 +244,12 @@ def run_closed_loop(
             reference=reference,
             outputs={name: rec[:, i] for i, name in enumerate(record_outputs)},
             plant_outputs={name: prec[:, i] for i, name in enumerate(record_plant)},
+            stopped=stopped,
+            parameters={
+                "plant": dict(plant_parameters or {}),
+                "controller": dict(controller_parameters or {}),
+                "reference": dict(reference_parameters or {}),
+            },
         )
     finally:
         for f in (ref, ctl, plant):

@@ -1,0 +1,51 @@
+"""The closed loop as an SSP (fmpy.ssp.simulation.simulate_ssp) and as a container FMU
+(fmpy.container_fmu + simulate_fmu) against the direct run (docs/fmus.md explains the
+measured differences)."""
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "python"))
+
+from quadfmu import cosim, run_closed_loop  # noqa: E402
+
+pytestmark = pytest.mark.skipif(not (ROOT / "dist" / "PPASMC.fmu").exists(),
+                                reason="no dist/*.fmu: run `make fmus` first")
+
+
+@pytest.fixture(scope="session")
+def direct():
+    return {c: run_closed_loop(c, duration=10.0).metrics() for c in ("PPASMC", "ASMC", "APID")}
+
+
+def test_ssd_connects_every_input_by_name():
+    text = cosim.ssd_text("PPASMC")
+    assert text.count("<ssd:Connection ") == 12 + 12 + 4
+    assert 'startElement="plant" startConnector="theta" endElement="controller"' in text
+
+
+def test_container_reproduces_the_direct_run_exactly(direct, tmp_path):
+    fmu = cosim.build_container(tmp_path / "ClosedLoop.fmu", "PPASMC")
+    m = cosim.run_container(fmu).metrics()
+    # same sequence as run_closed_loop (connections reference/plant -> controller first,
+    # applied before initialization ends): bit-identical
+    assert m == direct["PPASMC"]
+
+
+@pytest.mark.parametrize("controller,tol", [("ASMC", 0.10), ("APID", 0.10)])
+def test_ssp_baselines_within_the_one_step_delay_tolerance(direct, tmp_path, controller, tol):
+    # measured: ASMC 6.6 %, APID 1.7 % (one-step delay and a zero first sample, docs/fmus.md)
+    m = cosim.run_ssp(cosim.build_ssp(tmp_path / f"{controller}.ssp", controller)).metrics()
+    diffs = cosim.relative_differences(m, direct[controller])
+    assert max(diffs) < tol, diffs
+
+
+def test_ssp_ppasmc_does_not_survive_the_jacobi_stepping(direct, tmp_path):
+    # measured: RMSE z 224 m (direct 0.130 m); documented in docs/fmus.md as a limitation of
+    # simulate_ssp's stepping for PPASMC, not a wiring error (the container, wired the same
+    # way by name, is exact)
+    m = cosim.run_ssp(cosim.build_ssp(tmp_path / "PPASMC.ssp", "PPASMC")).metrics()
+    assert direct["PPASMC"].rmse[2] < 0.2
+    assert m.rmse[2] > 10.0
