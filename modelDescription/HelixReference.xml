@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HelixReference"
-  guid="{ada29cdb-9bee-70a9-24a1-3789e68d5267}"
+  guid="{f14676f2-1cc9-ea43-dc19-c17f64a1fa37}"
   description="Reference trajectory of section 4 (helix, constant yaw) with first and second derivatives"
   generationTool="quadfmu 0.1.0"
   variableNamingConvention="structured"

@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="Passthrough"
-  guid="{473ff017-0218-8db9-21ca-544614d4d012}"
+  guid="{2de89e22-c0a7-fa87-d710-f6f75c65f75e}"
   description="Trivial FMU: 16 inputs, 4 direct-feedthrough outputs, one state (benchmark, tests)"
   generationTool="quadfmu 0.1.0"
   variableNamingConvention="structured"

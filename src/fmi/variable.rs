@@ -112,6 +112,10 @@ pub struct Variable {
     /// variable depends on directly: inputs (direct feedthrough) and, for the initial
     /// unknowns, parameters. Empty = depends on none (e.g. a state).
     pub depends_on: &'static [ValueReference],
+    /// As an initial unknown, this variable depends on every known (all inputs and exact
+    /// parameters): the `dependencies` attribute is then omitted from `InitialUnknowns`,
+    /// which is how FMI 2.0 says so. `depends_on` still gives the `Outputs` dependencies.
+    pub initially_depends_on_all: bool,
 }
 
 impl Variable {
@@ -126,6 +130,7 @@ impl Variable {
         unit: None,
         description: "",
         depends_on: &[],
+        initially_depends_on_all: false,
     };
 
     /// A general constructor; prefer the specific ones below.
@@ -282,6 +287,14 @@ impl Variable {
 
     pub const fn depends_on(self, depends_on: &'static [ValueReference]) -> Variable {
         Variable { depends_on, ..self }
+    }
+
+    /// See [`Variable::initially_depends_on_all`].
+    pub const fn initially_depends_on_all(self) -> Variable {
+        Variable {
+            initially_depends_on_all: true,
+            ..self
+        }
     }
 
     /// Whether the host may set this variable in the given phase (FMI 2.0 CS, section 4.2.4:

@@ -79,7 +79,7 @@ fn interface_bytes(entry: &ModelEntry) -> Vec<u8> {
     for v in entry.variables {
         let _ = write!(
             s,
-            "\x1e{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{:?}",
+            "\x1e{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{:?}\x1f{}",
             v.name,
             v.vr,
             v.ty.xml_name(),
@@ -89,6 +89,7 @@ fn interface_bytes(entry: &ModelEntry) -> Vec<u8> {
             start_text(v).unwrap_or_default(),
             v.unit.unwrap_or(""),
             v.depends_on,
+            v.initially_depends_on_all,
         );
     }
     s.into_bytes()
@@ -359,7 +360,11 @@ pub fn model_description(entry: &ModelEntry) -> String {
     if !initial.is_empty() {
         x.push_str("    <InitialUnknowns>\n");
         for (i, v) in &initial {
-            x.push_str(&unknown(vars, i + 1, &deps(v, false)));
+            if v.initially_depends_on_all {
+                let _ = writeln!(x, "      <Unknown index=\"{}\"/>", i + 1);
+            } else {
+                x.push_str(&unknown(vars, i + 1, &deps(v, false)));
+            }
         }
         x.push_str("    </InitialUnknowns>\n");
     }

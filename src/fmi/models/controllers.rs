@@ -268,7 +268,8 @@ const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment {
 /// Implements [`FmuModel`] for one controller adapter from its table.
 macro_rules! controller_fmu {
     ($model:ty, $id:literal, $desc:literal, $fields:ident, $vars:ident) => {
-        static $vars: [Variable; $fields.len()] = table::variables($fields);
+        static $vars: [Variable; $fields.len()] =
+            table::outputs_initially_depend_on_all(table::variables($fields));
         impl FmuModel for $model {
             const IDENTIFIER: &'static str = $id;
             const DESCRIPTION: &'static str = $desc;

@@ -2,7 +2,7 @@
 //! (and, for inputs and parameters, write) it. The value reference of a field is its position
 //! in the table, so the XML, the GUID and the accessors all come from the same line.
 
-use crate::fmi::variable::{ValueReference, Variable};
+use crate::fmi::variable::{Causality, ValueReference, Variable};
 
 /// How the adapter reads and writes one variable.
 pub enum Access<M> {
@@ -29,6 +29,21 @@ pub const fn variables<M, const N: usize>(fields: &[Field<M>]) -> [Variable; N] 
         i += 1;
     }
     out
+}
+
+/// Marks every output of `vars` as depending, at initialization, on all knowns (a controller's
+/// initial outputs depend on its inputs and on every gain).
+pub const fn outputs_initially_depend_on_all<const N: usize>(
+    mut vars: [Variable; N],
+) -> [Variable; N] {
+    let mut i = 0;
+    while i < N {
+        if matches!(vars[i].causality, Causality::Output) {
+            vars[i] = vars[i].initially_depends_on_all();
+        }
+        i += 1;
+    }
+    vars
 }
 
 /// `v` with `unit` attached unless it is empty (dimensionless).
@@ -161,7 +176,8 @@ macro_rules! real_input {
 }
 pub(crate) use real_input;
 
-/// A Real output computed by `$get(&self)`, depending on `$deps`.
+/// A Real output computed by `$get(&self)`, depending on `$deps` (inputs: direct
+/// feedthrough; exact parameters: initial dependencies).
 macro_rules! real_output {
     ($name:literal, $unit:literal, $desc:literal, $deps:expr, $get:expr) => {
         table::Field {
