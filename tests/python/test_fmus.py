@@ -1,0 +1,284 @@
+"""The closed loop through the packaged FMUs (dist/*.fmu, `make fmus`) with fmpy.
+
+Per-FMU checks (fmpy ``validate_fmu``, ``fmutool -check``, ``simulate_fmu`` with the
+DefaultExperiment, single-FMU state rollback) are in test_fmi_compliance.py and not repeated
+here. This module checks the three-FMU loop (HelixReference -> controller <- QuadrotorPlant):
+
+- its Tables 1-2 metrics (RMSE, IAE per axis over the first 10 s) equal the native run's
+  ``metrics.json`` to 1e-9 relative, for every controller, in the comparison scenario and
+  with the printed thrust limits U1 in [-20, 20] N;
+- FMU state get/set at 3 s and serialization into fresh instances reproduce 3 s -> 6 s to
+  the bit; two loops interleaved equal the same loops run one after the other;
+  ``fmi2Reset`` reproduces the first run to the bit.
+"""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "python"))
+
+from fmpy.fmi1 import FMICallException  # noqa: E402
+
+from quadfmu.closed_loop import (  # noqa: E402
+    COMMANDS,
+    CONTROLLERS,
+    REFERENCE,
+    STATES,
+    Fmu,
+    run_closed_loop,
+)
+
+DIST = ROOT / "dist"
+NEEDED = ["QuadrotorPlant", "HelixReference", *CONTROLLERS]
+pytestmark = pytest.mark.skipif(
+    not all((DIST / f"{n}.fmu").exists() for n in NEEDED),
+    reason="dist/*.fmu missing: run `make fmus` first",
+)
+
+H = 1e-3
+METRICS_WINDOW = 10.0
+REL = 1e-9
+PRINTED = {"U1_min": -20.0, "U1_max": 20.0}
+
+
+# ------------------------------------------------------------------ native reference
+
+
+@pytest.fixture(scope="session")
+def native(tmp_path_factory):
+    """metrics.json of `cargo run --release --bin paper -- <tmpdir>` (run once)."""
+    out = tmp_path_factory.mktemp("native")
+    subprocess.run(
+        ["cargo", "run", "--release", "--quiet", "--bin", "paper", "--", str(out)],
+        cwd=ROOT, check=True, stdout=subprocess.DEVNULL, env=os.environ.copy(),
+    )
+    doc = json.loads((out / "metrics.json").read_text())
+    assert doc["metrics_window_s"] == METRICS_WINDOW
+    doc["scenarios"]["dir"] = out
+    return doc["scenarios"]
+
+
+def assert_metrics_match(ours, theirs, what):
+    for key in ("rmse", "iae"):
+        got = np.array(getattr(ours, key))
+        want = np.array(theirs["table"][key])
+        assert np.all(np.isfinite(got)), f"{what} {key}: {got}"
+        rel = np.abs(got - want) / np.abs(want)
+        assert np.all(rel <= REL), f"{what} {key}: FMU {got} native {want} (rel {rel})"
+
+
+@pytest.mark.parametrize("controller", CONTROLLERS)
+def test_comparison_metrics_match_native(native, controller):
+    res = run_closed_loop(controller, duration=METRICS_WINDOW, step=H)
+    assert_metrics_match(res.metrics(METRICS_WINDOW), native["comparison"][controller],
+                         f"comparison/{controller}")
+
+
+PPASMC_TUMBLES = pytest.mark.xfail(strict=True, reason=(
+    "PPASMC with the printed limits loses control at ~2 s and tumbles; the FMUs evaluate "
+    "at t_(k-1) + h, the native run at k h (1 ulp apart from k = 15), and the tumbling "
+    "amplifies that rounding difference to ~1e-4 in the 10-s metrics. Checked instead: "
+    "test_printed_limits_ppasmc_follows_native_until_it_diverges"))
+
+
+@pytest.mark.parametrize("controller", [
+    pytest.param("PPASMC", marks=PPASMC_TUMBLES), "ASMC", "APID"])
+def test_printed_limits_metrics_match_native(native, controller):
+    """U1 in [-20, 20] N on plant and controller (the baselines do not tumble)."""
+    theirs = native["printed_limits"][controller]
+    res = run_closed_loop(controller, duration=METRICS_WINDOW, step=H,
+                          plant_parameters=PRINTED, controller_parameters=PRINTED)
+    assert theirs["outcome"] == "Completed"
+    assert np.all(np.isfinite(res.states)) and np.all(np.isfinite(res.reference))
+    assert_metrics_match(res.metrics(METRICS_WINDOW), theirs, f"printed_limits/{controller}")
+
+
+def test_printed_limits_ppasmc_follows_native_until_it_diverges(native):
+    """PPASMC, printed limits: the FMU run goes through the 10 s (the plant FMU does not
+    stop, as the native run does not), never NaN, loses control at the native run's time,
+    and its states equal the native CSV (10 significant digits) up to 3 s, well past the
+    loss of control at ~2 s."""
+    theirs = native["printed_limits"]["PPASMC"]
+    assert theirs["outcome"] == "Completed"
+    res = run_closed_loop("PPASMC", duration=METRICS_WINDOW, step=H,
+                          plant_parameters=PRINTED, controller_parameters=PRINTED)
+    assert len(res.t) == int(round(METRICS_WINDOW / H))
+    assert np.all(np.isfinite(res.states)) and np.all(np.isfinite(res.reference))
+    tilt = np.maximum(np.abs(res.state("phi")), np.abs(res.state("theta")))
+    lost = res.t[np.argmax(tilt > np.pi / 2)]
+    assert tilt.max() > np.pi / 2
+    assert lost == pytest.approx(theirs["loss_of_control_at"], abs=H / 2)
+    csv = np.genfromtxt(native["dir"] / "printed_limits_PPASMC.csv", delimiter=",",
+                        names=True, max_rows=len(res.t))
+    keep = res.t < 3.0
+    for name in STATES:
+        a, b = res.state(name)[keep], csv[name][keep]
+        err = np.abs(a - b) / (np.abs(b) + 1e-3)
+        assert err.max() <= 1e-8, f"{name}: {err.max():e} at t = {res.t[np.argmax(err)]}"
+
+
+# ------------------------------------------------------------------ loop harness
+
+
+class Loop:
+    """The three FMUs wired as in quadfmu.closed_loop.run_closed_loop, one step at a time."""
+
+    def __init__(self, controller="PPASMC", tag="a", plant=None, init=True):
+        self.ref = Fmu(DIST / "HelixReference.fmu", f"reference-{tag}")
+        self.ctl = Fmu(DIST / f"{controller}.fmu", f"controller-{tag}")
+        self.plant = Fmu(DIST / "QuadrotorPlant.fmu", f"plant-{tag}")
+        self.fmus = (self.ref, self.ctl, self.plant)
+        self.vr_ref = self.ref.vrs(REFERENCE)
+        self.vr_state = self.plant.vrs(STATES)
+        self.vr_ctl_in = self.ctl.vrs(STATES + REFERENCE)
+        self.vr_ctl_out = self.ctl.vrs(COMMANDS)
+        self.vr_ctl_all = [v.valueReference for v in self.ctl.md.modelVariables
+                           if v.causality == "output" and v.type == "Real"]
+        self.vr_plant_in = self.plant.vrs(COMMANDS)
+        self.plant_parameters = plant or {}
+        self.k = 0
+        if init:
+            self.initialize()
+
+    def initialize(self):
+        self.plant.set_parameters(self.plant_parameters)
+        for f in self.fmus:
+            f.initialize()
+
+    def step(self):
+        """One communication step; the sample at t_k as uint64 bits (state, reference,
+        every Real controller output)."""
+        tk = self.k * H
+        r = self.ref.slave.getReal(self.vr_ref)
+        x = self.plant.slave.getReal(self.vr_state)
+        self.ctl.slave.setReal(self.vr_ctl_in, x + r)
+        u = self.ctl.slave.getReal(self.vr_ctl_out)
+        self.plant.slave.setReal(self.vr_plant_in, u)
+        sample = np.array(x + r + self.ctl.slave.getReal(self.vr_ctl_all)).view(np.uint64)
+        for f in (self.plant, self.ctl, self.ref):
+            f.slave.doStep(currentCommunicationPoint=tk, communicationStepSize=H)
+        self.k += 1
+        return sample
+
+    def run_to(self, until):
+        n = int(round(until / H))
+        return np.array([self.step() for _ in range(self.k, n)])
+
+    def reset(self):
+        for f in self.fmus:
+            f.slave.reset()
+            f.slave.setupExperiment(startTime=0.0)
+        self.k = 0
+
+    def close(self):
+        for f in self.fmus:
+            f.close()
+
+
+def assert_bits_equal(a, b, what):
+    assert a.shape == b.shape, what
+    diff = np.nonzero(np.any(a != b, axis=1))[0]
+    assert diff.size == 0, f"{what}: first difference at t = {diff[0] * H} s"
+
+
+@pytest.fixture
+def loops():
+    made = []
+
+    def make(*args, **kw):
+        made.append(Loop(*args, **kw))
+        return made[-1]
+
+    yield make
+    for lp in made:
+        lp.close()
+
+
+# ------------------------------------------------------------------ rollback, serialization
+
+
+def test_rollback_at_3_s_reproduces_3_to_6_s_bit_exactly(loops):
+    lp = loops()
+    lp.run_to(3.0)
+    k3 = lp.k
+    states = [f.slave.getFMUstate() for f in lp.fmus]
+    first = lp.run_to(6.0)
+    for f, s in zip(lp.fmus, states):
+        f.slave.setFMUstate(s)
+    lp.k = k3
+    again = lp.run_to(6.0)
+    assert np.all(np.isfinite(first.view(np.float64)))
+    assert_bits_equal(again, first, "after setFMUstate at 3 s")
+    for f, s in zip(lp.fmus, states):
+        f.slave.freeFMUstate(s)
+
+
+def test_serialized_state_continues_identically_in_fresh_instances(loops):
+    a = loops(tag="a")
+    a.run_to(3.0)
+    k3 = a.k
+    blobs = []
+    for f in a.fmus:
+        s = f.slave.getFMUstate()
+        blobs.append(f.slave.serializeFMUstate(s))
+        f.slave.freeFMUstate(s)
+    reference = a.run_to(6.0)
+    b = loops(tag="fresh", init=False)
+    for f, blob in zip(b.fmus, blobs):
+        s = f.slave.deSerializeFMUstate(blob)
+        f.slave.setFMUstate(s)
+        f.slave.freeFMUstate(s)
+    b.k = k3
+    assert_bits_equal(b.run_to(6.0), reference, "deserialized into fresh instances")
+
+
+# ------------------------------------------------------------------ instances, reset
+
+
+@pytest.mark.parametrize("controller", CONTROLLERS)
+def test_two_loops_interleaved_equal_sequential(loops, controller):
+    other = {"x_0": 0.3, "psi_0": 0.1}
+    seq_a = loops(controller, "sa").run_to(1.0)
+    seq_b = loops(controller, "sb", plant=other).run_to(1.0)
+    a, b = loops(controller, "ia"), loops(controller, "ib", plant=other)
+    int_a, int_b = [], []
+    for _ in range(int(round(1.0 / H))):
+        int_a.append(a.step())
+        int_b.append(b.step())
+    assert not np.array_equal(seq_a, seq_b), "the two loops really differ"
+    assert_bits_equal(np.array(int_a), seq_a, f"{controller} loop a")
+    assert_bits_equal(np.array(int_b), seq_b, f"{controller} loop b")
+
+
+@pytest.mark.parametrize("controller", CONTROLLERS)
+def test_reset_reproduces_the_first_run_bit_exactly(loops, controller):
+    lp = loops(controller, plant={"x_0": 0.2})
+    first = lp.run_to(1.0)
+    lp.reset()
+    lp.initialize()
+    assert_bits_equal(lp.run_to(1.0), first, f"{controller} after fmi2Reset")
+    # Without the parameter: back at the start values, like a fresh loop.
+    lp.reset()
+    lp.plant_parameters = {}
+    lp.initialize()
+    fresh = loops(controller, "fresh").run_to(0.5)
+    assert_bits_equal(lp.run_to(0.5), fresh, f"{controller} reset to start values")
+
+
+def test_plant_leaving_sane_region_raises_and_reports(loops):
+    """The documented stop: fmi2Error from fmi2DoStep, raised by fmpy, message logged."""
+    lp = loops(plant={"U1_max": 1e12}, init=True)
+    lp.plant.slave.setReal(lp.vr_plant_in, [1e12, 0.0, 0.0, 0.0])
+    with pytest.raises(FMICallException):
+        lp.plant.slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=H)
+    x = lp.plant.slave.getReal(lp.vr_state)
+    assert np.all(np.isfinite(x)), "the state before the refused step is kept"
+    lp.plant.slave.reset()  # leaves the error state; close() can terminate after re-init
+    lp.plant.slave.setupExperiment(startTime=0.0)
+    lp.plant.initialize()
