@@ -7,7 +7,7 @@ VPY := $(VENV)/bin/python
 CARGO_TARGET_DIR ?= target
 export CARGO_TARGET_DIR
 
-.PHONY: paper docs test test-rust test-python bench fmus venv clean native-metrics test-c
+.PHONY: paper docs test test-rust test-python bench fmus venv clean native-metrics test-c test-wine
 
 ## The paper's scenarios through the FMUs with fmpy (Tables 1-2, convergence, printed limits,
 ## out/metrics.json, figures out/fig*.png), cross-checked against the native run in out/native.
@@ -22,7 +22,7 @@ docs: venv
 	PYTHONPATH=python $(VPY) -m quadfmu.fmudocs modelDescription docs/fmus.md
 
 ## Every test: formatting, lints, Rust unit and integration tests, Python tests on the FMUs.
-test: fmus test-rust test-python test-c
+test: fmus test-rust test-python test-c test-wine
 
 test-rust:
 	cargo fmt --all -- --check
@@ -46,6 +46,11 @@ test-c: fmus native-metrics
 	$(QF_OUT)/c/closed_loop > $(QF_OUT)/c/closed_loop.json
 	$(PYTHON) examples/c/compare_metrics.py $(QF_OUT)/native/metrics.json \
 	  $(QF_OUT)/c/closed_loop.json --label "C API (examples/c/closed_loop.c)"
+
+## Windows: DLL exports/imports of every FMU, then examples/wine/master.c (an FMI master in C)
+## cross-compiled with mingw-w64 and run under Wine on the win64 DLLs (skips if Wine is absent).
+test-wine: fmus native-metrics
+	$(PYTHON) tests/wine/run.py --native $(QF_OUT)/native/metrics.json --out $(QF_OUT)/wine
 
 bench:
 	cargo bench --bench closed_loop
