@@ -52,8 +52,9 @@ test-c: fmus native-metrics
 test-wine: fmus native-metrics
 	$(PYTHON) tests/wine/run.py --native $(QF_OUT)/native/metrics.json --out $(QF_OUT)/wine
 
-bench:
+bench: fmus venv
 	cargo bench --bench closed_loop
+	$(VPY) bench/fmpy_overhead.py
 
 venv: $(VENV)/.installed
 $(VENV)/.installed: requirements.txt
