@@ -119,7 +119,12 @@ def controller_outputs(runs: Mapping[str, ClosedLoopResult], path: Path,
         sym, unit = CMD_LABEL[c]
         ax.set_ylabel(f"{sym} ({unit})")
         span = hi - lo
-        ax.set_ylim(lo - 0.1 * span, hi + 0.1 * span)
+        peak = max(float(np.max(res.outputs[c][_window(res, until)])) for res in runs.values())
+        top = max(hi + 0.1 * span, min(peak, hi + 2.0 * span))
+        ax.set_ylim(lo - 0.1 * span, top)
+        if peak > top:
+            ax.text(0.01, 0.95, f"commands above the axis clipped (max {peak:.3g} {unit})",
+                    transform=ax.transAxes, fontsize=8, va="top")
         ax.grid(alpha=0.3)
     axs[0].legend(loc="upper right", fontsize=8, ncol=2)
     axs[-1].set_xlabel("time t (s)")

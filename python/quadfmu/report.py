@@ -303,8 +303,9 @@ def format_tables(summaries: Mapping[str, Mapping[str, Any]]) -> str:
         for base in ("ASMC", "APID"):
             b = summaries[base]["table"][key]
             pb, pp = paper_table(base)[key], paper_table("PPASMC")[key]
-            lines.append(f"average {name}: PPASMC {'beats' if p < b else 'does not beat'} {base} "
-                         f"by {100 * (b - p) / b:.1f}% (paper: PPASMC lower by "
+            verdict = (f"beats {base} by {100 * (b - p) / b:.1f}%" if p < b else
+                       f"does not beat {base} (PPASMC higher by {100 * (p - b) / b:.1f}%)")
+            lines.append(f"average {name}: PPASMC {verdict} (paper: PPASMC lower by "
                          f"{100 * (pb - pp) / pb:.1f}%)")
     return "\n".join(lines)
 
