@@ -17,6 +17,7 @@ use quadfmu::core::ControllerKind;
 use quadfmu::fmi::api::*;
 use quadfmu::fmi::models::MODELS;
 use quadfmu::fmi::types::*;
+use quadfmu::fmi::{Causality, VarType};
 
 const PLANT: &str = "QuadrotorPlant";
 const HELIX: &str = "HelixReference";
@@ -591,7 +592,10 @@ fn non_finite_plant_input_is_refused_at_set() {
         assert_eq!(f.set_reals(&vrs, &[1.0, 0.0, bad, 0.0]), fmi2Error);
         f.expect(
             fmi2Error,
-            &format!("fmi2SetReal: U_theta (vr 2): value {bad} is not finite; nothing was set"),
+            &format!(
+                "fmi2SetReal: U_theta (vr {}): value {bad} is not finite; nothing was set",
+                f.vr("U_theta")
+            ),
         );
     }
     let (_, u) = f.get_reals(&vrs);
@@ -607,10 +611,16 @@ fn non_finite_controller_input_is_refused_at_set() {
         assert_eq!(f.set_named("dpsi", f64::NAN), fmi2Error);
         f.expect(
             fmi2Error,
-            "fmi2SetReal: dpsi (vr 11): value NaN is not finite",
+            &format!(
+                "fmi2SetReal: dpsi (vr {}): value NaN is not finite",
+                f.vr("dpsi")
+            ),
         );
         assert_eq!(f.set_named("ddz_d", f64::NEG_INFINITY), fmi2Error);
-        f.expect(fmi2Error, "ddz_d (vr 22): value -inf is not finite");
+        f.expect(
+            fmi2Error,
+            &format!("ddz_d (vr {}): value -inf is not finite", f.vr("ddz_d")),
+        );
         assert_eq!(f.real_output_bits(), before, "{model}: outputs unchanged");
         assert_eq!(f.step(0.0, H), fmi2OK);
     }
@@ -618,12 +628,21 @@ fn non_finite_controller_input_is_refused_at_set() {
 
 // ------------------------------------------------------------------ plant leaving the sane region
 
+/// The value references of every Real output of `f`'s model.
+fn real_outputs(f: &Fmu) -> Vec<u32> {
+    f.entry
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
+        .map(|v| v.vr)
+        .collect()
+}
+
 /// After the plant refused a step: fmi2Error was returned, the instance is in the error
 /// state, every output read still returns fmi2OK only with finite values, and stepping is
 /// refused.
 fn assert_stopped_cleanly(f: &Fmu, t: f64) {
-    let vrs: Vec<u32> = (0..21).collect();
-    let (s, v) = f.get_reals(&vrs);
+    let (s, v) = f.get_reals(&real_outputs(f));
     assert!(
         s != fmi2OK || v.iter().all(|x| x.is_finite()),
         "fmi2OK with a non-finite output: {v:?}"
@@ -675,7 +694,7 @@ fn plant_with_huge_thrust_limit_stops_with_error() {
         if status != fmi2OK {
             break;
         }
-        let (s, v) = f.get_reals(&(4..21).collect::<Vec<_>>());
+        let (s, v) = f.get_reals(&real_outputs(&f));
         assert_eq!(s, fmi2OK);
         assert!(v.iter().all(|x| x.is_finite()), "t = {t}: {v:?}");
         t += H;
@@ -892,7 +911,7 @@ fn two_instances_of_each_real_model_interleaved_equal_sequential() {
             .entry
             .variables
             .iter()
-            .filter(|v| v.causality == quadfmu::fmi::Causality::Input)
+            .filter(|v| v.causality == Causality::Input)
             .map(|v| v.vr)
             .collect();
         drop(f);
