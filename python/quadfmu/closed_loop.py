@@ -1,6 +1,7 @@
 """Wiring HelixReference -> controller <- QuadrotorPlant with fmpy's FMU2Slave.
 
-Each communication step k (t_k = k h) follows the sequence of the Rust native run
+Each communication step k (t_k = t_(k-1) + h, accumulated as the FMUs do) follows the
+sequence of the Rust native run
 (``src/core/scenario.rs``): read the plant states and the reference at t_k, set them on the
 controller, read its commands, set them on the plant, then step the plant, the controller and
 the reference from t_k to t_k + h.
@@ -211,8 +212,10 @@ def run_closed_loop(
         prec = np.empty((n, len(record_plant)))
         report = max(n // 10, 1)
         stopped: Optional[Tuple[float, str]] = None
+        tk = 0.0
         for k in range(n):
-            tk = k * step
+            if k:
+                tk += step  # accumulated, as the FMUs and the native run compute their time
             r = ref.slave.getReal(vr_ref)
             x = plant.slave.getReal(vr_state)
             ctl.slave.setReal(vr_ctl_in, x + r)

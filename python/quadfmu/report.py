@@ -451,8 +451,7 @@ def format_native_agreement(ours: Mapping[str, Any], native: Mapping[str, Any],
     ok = True
     for (scn, c), a in native_agreement(ours, native).items():
         good = a.ok(tol)
-        if scn == COMPARISON.name:
-            ok &= good
+        ok &= good
         verdict = "agree" if good else "DIFFER"
         line = f"  {scn:<15} {c:<7} {a.numbers} numbers {verdict}: largest {a.largest:.1e}"
         if not good:
@@ -514,7 +513,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         text, ok = format_native_agreement(doc, json.loads(args.native.read_text()))
         print(text)
         if not ok:
-            print("ERROR: the comparison scenario does not agree with the native run")
+            print("ERROR: the FMU runs do not agree with the native run")
             return 1
-        print("comparison scenario: FMU and native runs agree to 1e-9")
+        print("both scenarios: FMU and native runs agree to 1e-9")
     return 0

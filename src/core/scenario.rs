@@ -129,7 +129,9 @@ pub struct Run {
 
 /// Runs `ctrl` against the plant of `scn` with the sequence every FMI master of this project
 /// uses: at each t_k read the plant state and the reference, evaluate the controller, step
-/// the plant over h with the command held, then advance the controller over h.
+/// the plant over h with the command held, then advance the controller over h. Time is
+/// accumulated, `t_{k+1} = t_k + h`, as an FMU computes its own time after `fmi2DoStep`
+/// (`t_k = k·h` would differ from it in the last bit at some samples).
 pub fn run<C: Controller>(scn: &Scenario, mut ctrl: C) -> Result<Run, super::ParamError> {
     scn.reference.validate()?;
     let mut plant = Plant::new(scn.plant, scn.initial)?;
@@ -137,8 +139,8 @@ pub fn run<C: Controller>(scn: &Scenario, mut ctrl: C) -> Result<Run, super::Par
     let n = scn.steps();
     let mut tr = Trace::with_capacity(n);
     let mut outcome = Outcome::Completed;
-    for k in 0..n {
-        let t = k as f64 * h;
+    let mut t = 0.0;
+    for _ in 0..n {
         let x = *plant.state();
         let r = scn.reference.at(t);
         let sample = ctrl.evaluate(t, &x, &r);
@@ -164,6 +166,7 @@ pub fn run<C: Controller>(scn: &Scenario, mut ctrl: C) -> Result<Run, super::Par
         tr.applied.push(*plant.applied());
         tr.disturbance.push(plant.disturbance());
         ctrl.commit(t, h, &sample);
+        t += h;
     }
     Ok(Run { trace: tr, outcome })
 }

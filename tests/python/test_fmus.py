@@ -80,17 +80,11 @@ def test_comparison_metrics_match_native(native, controller):
                          f"comparison/{controller}")
 
 
-PPASMC_TUMBLES = pytest.mark.xfail(strict=True, reason=(
-    "PPASMC with the printed limits loses control at ~2 s and tumbles; the FMUs evaluate "
-    "at t_(k-1) + h, the native run at k h (1 ulp apart from k = 15), and the tumbling "
-    "amplifies that rounding difference to ~1e-4 in the 10-s metrics. Checked instead: "
-    "test_printed_limits_ppasmc_follows_native_until_it_diverges"))
-
-
-@pytest.mark.parametrize("controller", [
-    pytest.param("PPASMC", marks=PPASMC_TUMBLES), "ASMC", "APID"])
+@pytest.mark.parametrize("controller", CONTROLLERS)
 def test_printed_limits_metrics_match_native(native, controller):
-    """U1 in [-20, 20] N on plant and controller (the baselines do not tumble)."""
+    """U1 in [-20, 20] N on plant and controller. PPASMC tumbles after ~2 s, which amplifies
+    any rounding difference: this holds only because the FMUs and the native run compute
+    time the same way (accumulated t + h)."""
     theirs = native["printed_limits"][controller]
     res = run_closed_loop(controller, duration=METRICS_WINDOW, step=H,
                           plant_parameters=PRINTED, controller_parameters=PRINTED)

@@ -26,12 +26,15 @@ def test_ssd_connects_every_input_by_name():
     assert 'startElement="plant" startConnector="theta" endElement="controller"' in text
 
 
-def test_container_reproduces_the_direct_run_exactly(direct, tmp_path):
+def test_container_reproduces_the_direct_run(direct, tmp_path):
     fmu = cosim.build_container(tmp_path / "ClosedLoop.fmu", "PPASMC")
     m = cosim.run_container(fmu).metrics()
     # same sequence as run_closed_loop (connections reference/plant -> controller first,
-    # applied before initialization ends): bit-identical
-    assert m == direct["PPASMC"]
+    # applied before initialization ends); the container computes its communication points
+    # as k*h where run_closed_loop accumulates t + h, so the two agree to rounding, not to
+    # the bit (measured: 3e-14 relative)
+    diffs = cosim.relative_differences(m, direct["PPASMC"])
+    assert max(diffs) < 1e-9, diffs
 
 
 @pytest.mark.parametrize("controller,tol", [("ASMC", 0.10), ("APID", 0.10)])
