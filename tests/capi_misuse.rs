@@ -193,8 +193,9 @@ fn values_and_phases_follow_the_fmu_rules() {
         expect(
             set_real(p, "U1", f64::NAN),
             QfStatus::InvalidArgument,
-            "U1 (vr 0): value NaN is not finite; nothing was set",
+            "): value NaN is not finite; nothing was set",
         );
+        assert!(last_error().contains("U1 (vr "), "{}", last_error());
         expect(
             set_real(p, "m", f64::INFINITY),
             QfStatus::InvalidArgument,

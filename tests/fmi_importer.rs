@@ -81,8 +81,9 @@ fn closed_loop(controller: &str, h: f64, n: usize) -> TableMetrics {
     let vr_ctl_out = ctl.vrs(&COMMANDS);
     let mut e: [Vec<f64>; 4] = Default::default();
     let (mut input, mut u) = ([0.0; 24], [0.0; 4]);
-    for k in 0..n {
-        let t = k as f64 * h;
+    // Time accumulated, t_{k+1} = t_k + h, as the FMUs and the native run do.
+    let mut t = 0.0;
+    for _ in 0..n {
         let (x, r) = input.split_at_mut(12);
         reference.inst.get_real(&vr_ref, r).unwrap();
         plant.inst.get_real(&vr_state, x).unwrap();
@@ -97,6 +98,7 @@ fn closed_loop(controller: &str, h: f64, n: usize) -> TableMetrics {
         plant.inst.do_step(t, h, true).unwrap();
         ctl.inst.do_step(t, h, true).unwrap();
         reference.inst.do_step(t, h, true).unwrap();
+        t += h;
     }
     for f in [&mut reference, &mut ctl, &mut plant] {
         f.inst.terminate().unwrap();

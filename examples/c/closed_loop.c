@@ -2,7 +2,8 @@
  * for PPASMC, ASMC and APID. Prints the Tables 1-2 metrics (RMSE and IAE of x, y, z, psi) as
  * JSON on stdout; `make test-c` compares them with the native run's metrics.json.
  *
- * The sequence is the native one (src/core/scenario.rs): at t_k = k h read the reference and
+ * The sequence is the native one (src/core/scenario.rs): at t_k (t_0 = 0, t_{k+1} = t_k + h)
+ * read the reference and
  * the plant state, set them on the controller, read its commands, set them on the plant, then
  * step the plant, the controller and the reference from t_k to t_k + h.
  *
@@ -96,8 +97,11 @@ int main(int argc, char **argv) {
         vrs_of(ctl, COMMANDS, 4, vr_ctl_out);
 
         double in[24], u[4];
+        /* Time accumulated, t_{k+1} = t_k + h, as the FMUs and the native run do. */
+        double t = 0.0;
+        size_t m = 0; /* samples with t < 10 s: the metrics window */
         for (size_t k = 0; k < n; k++) {
-            double t = (double)k * h;
+            if (t < 10.0 - 1e-12) m = k + 1;
             check(qf_get_reals(ref, vr_ref, 12, in + 12), "qf_get_reals(reference)");
             check(qf_get_reals(plant, vr_state, 12, in), "qf_get_reals(plant)");
             check(qf_set_reals(ctl, vr_ctl_in, 24, in), "qf_set_reals(controller)");
@@ -111,10 +115,8 @@ int main(int argc, char **argv) {
             check(qf_step(plant, t, h), "qf_step(plant)");
             check(qf_step(ctl, t, h), "qf_step(controller)");
             check(qf_step(ref, t, h), "qf_step(reference)");
+            t += h;
         }
-        /* Metrics over the samples with t < 10 s (all of them for the default duration). */
-        size_t m = 0;
-        while (m < n && (double)m * h < 10.0 - 1e-12) m++;
         double rmse[QF_AXES], iae[QF_AXES];
         qf_table_metrics(err, m, h, rmse, iae);
         qf_print_metrics(stdout, CONTROLLERS[c], c == 0, rmse, iae);

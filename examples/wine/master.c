@@ -9,7 +9,8 @@
  * from the FMUs' modelDescription.xml. Cross-compiled with x86_64-w64-mingw32-gcc and run
  * under Wine by `make test-wine`; the same file builds natively with gcc (-ldl).
  *
- * Sequence per step (the native one, src/core/scenario.rs): at t_k = k h read the reference
+ * Sequence per step (the native one, src/core/scenario.rs): at t_k (t_0 = 0, t_{k+1} = t_k + h)
+ * read the reference
  * and the plant states, set them on the controller, read its commands, set them on the
  * plant, then fmi2DoStep the plant, the controller and the reference from t_k by h. */
 #include <math.h>
@@ -178,8 +179,11 @@ int main(int argc, char **argv) {
         load(&ctl, dir, CONTROLLER_IDS[c], CONTROLLER_GUIDS[c], "controller");
         load(&plant, dir, "QuadrotorPlant", GUID_QuadrotorPlant, "plant");
         double in[24], u[4];
+        /* Time accumulated, t_{k+1} = t_k + h, as the FMUs and the native run do. */
+        double t = 0.0;
+        size_t m = 0; /* samples with t < 10 s: the metrics window */
         for (size_t k = 0; k < n; k++) {
-            double t = (double)k * h;
+            if (t < 10.0 - 1e-12) m = k + 1;
             ok(ref.get(ref.c, VR_REF_OUT, 12, in + 12), "fmi2GetReal", &ref);
             ok(plant.get(plant.c, VR_PLANT_STATES, 12, in), "fmi2GetReal", &plant);
             ok(ctl.set(ctl.c, CONTROLLER_VR_IN[c], 24, in), "fmi2SetReal", &ctl);
@@ -192,9 +196,8 @@ int main(int argc, char **argv) {
             ok(plant.step(plant.c, t, h, 1), "fmi2DoStep", &plant);
             ok(ctl.step(ctl.c, t, h, 1), "fmi2DoStep", &ctl);
             ok(ref.step(ref.c, t, h, 1), "fmi2DoStep", &ref);
+            t += h;
         }
-        size_t m = 0;
-        while (m < n && (double)m * h < 10.0 - 1e-12) m++;
         double rmse[QF_AXES], iae[QF_AXES];
         qf_table_metrics(err, m, h, rmse, iae);
         qf_print_metrics(stdout, CONTROLLER_IDS[c], c == 0, rmse, iae);
