@@ -152,8 +152,9 @@ impl Loop {
         }
     }
 
+    /// t_k, accumulated as `t_{k-1} + H` like the FMUs' own time and the native run.
     fn t(&self) -> f64 {
-        self.k as f64 * H
+        (0..self.k).fold(0.0, |t, _| t + H)
     }
 
     /// One communication step; the sample seen at t_k.
@@ -386,6 +387,16 @@ fn ppasmc_even_p_fails_exit_initialization() {
         &[("p", 6), ("q", 7)],
         "invalid parameter p/q: p, q must be coprime odd integers with 1/2 < p/q < 1, got 6/7",
     );
+}
+
+#[test]
+fn ppasmc_negative_p_fails_exit_initialization_naming_the_value() {
+    expect_init_error_int("PPASMC", &[("p", -5)], "p must be >= 0, got -5");
+}
+
+#[test]
+fn ppasmc_negative_rbf_nodes_fails_exit_initialization_naming_the_value() {
+    expect_init_error_int("PPASMC", &[("rbf_nodes", -1)], "rbf_nodes must be >= 0, got -1");
 }
 
 #[test]
@@ -829,10 +840,8 @@ fn guid_with_one_character_changed_is_refused() {
 
 // ------------------------------------------------------------------ closed loop
 
-/// The FMU loop against the native run of src/core/scenario.rs. Not to the bit: the native
-/// run evaluates the controller and the reference at t_k = k h, the FMUs at their own time
-/// t_(k-1) + h (the end of their last step), which differs from k h in the last bit from
-/// k = 15 on (0.014 + 0.001 != 0.015). The relative difference stays at rounding level.
+/// The FMU loop against the native run of src/core/scenario.rs: both accumulate time as
+/// t_(k-1) + h and run the same code in the same order, so they agree to the bit.
 #[test]
 fn closed_loop_through_c_functions_matches_native_run() {
     for (name, kind) in [
@@ -847,24 +856,21 @@ fn closed_loop_through_c_functions_matches_native_run() {
         let mut l = Loop::new(name, "a");
         let fmu = l.run_to(1.0);
         assert_eq!(fmu.len(), native.trace.t.len());
-        let mut worst = 0.0f64;
         for (k, smp) in fmu.iter().enumerate() {
-            let x = native.trace.state[k].to_array();
-            for (i, (&bits, &n)) in smp[..12].iter().zip(&x).enumerate() {
-                let d = (f64::from_bits(bits) - n).abs() / (1.0 + n.abs());
-                assert!(
-                    d <= 1e-9,
-                    "{name}: state {i} at t = {} s: {d:e}",
-                    k as f64 * H
-                );
-                worst = worst.max(d);
-            }
+            let (x, r) = (&native.trace.state[k], &native.trace.reference[k]);
+            let bits = |v: &[f64]| v.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            let t = native.trace.t[k];
+            assert_eq!(
+                smp[..12],
+                bits(&x.to_array()),
+                "{name}: states at t = {t} s"
+            );
+            let r = [
+                r.pos.x, r.pos.y, r.pos.z, r.psi[0], r.vel.x, r.vel.y, r.vel.z, r.psi[1], r.acc.x,
+                r.acc.y, r.acc.z, r.psi[2],
+            ];
+            assert_eq!(smp[12..24], bits(&r), "{name}: reference at t = {t} s");
         }
-        assert_eq!(fmu[0][..12], [0.0f64.to_bits(); 12], "{name}: same start");
-        assert!(
-            worst < 1e-12,
-            "{name}: rounding-level difference only, got {worst:e}"
-        );
     }
 }
 

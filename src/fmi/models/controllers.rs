@@ -180,6 +180,24 @@ impl<C: TunedController> ControllerFmu<C> {
     }
 }
 
+impl<C: TunedController> ControllerFmu<C> {
+    /// An Integer count or exponent: a negative value is kept as an error for
+    /// fmi2ExitInitializationMode (naming the value given), others go to the core parameters,
+    /// which validate the rest.
+    fn set_count(&mut self, name: &str, v: i32, set: impl FnOnce(&mut C::Params, u32)) {
+        match u32::try_from(v) {
+            Ok(n) => {
+                set(&mut self.params, n);
+                self.bad_options.remove(name);
+            }
+            Err(_) => {
+                self.bad_options
+                    .insert(name.to_string(), format!("{name} must be >= 0, got {v}"));
+            }
+        }
+    }
+}
+
 /// Value references of the 24 inputs (every output depends on all of them).
 const INPUTS: [ValueReference; 24] = table::first_n::<24>();
 
@@ -356,7 +374,7 @@ const PPASMC_FIELDS: &[table::Field<PpasmcFmu>] = &controller_fields!(PpasmcFmu,
     real_param!(PP, "rbf_centre_span", "", "RBF centres evenly on [-span, span] in both inputs (not in the paper)", params.rbf.centre_span),
     real_param!(PP, "rbf_width", "", "RBF width b_rj (eq. (15); not in the paper)", params.rbf.width),
     int_param!("rbf_nodes", "Number of RBF hidden nodes (1..9; not in the paper)", PP.rbf.nodes as i32,
-        |m: &PpasmcFmu| m.params.rbf.nodes as i32, |m: &mut PpasmcFmu, v| m.params.rbf.nodes = v.max(0) as usize),
+        |m: &PpasmcFmu| m.params.rbf.nodes as i32, |m: &mut PpasmcFmu, v| m.set_count("rbf_nodes", v, |p, n| p.rbf.nodes = n as usize)),
     int_param!("rbf_input", "RBF inputs: 0 [e1, de1], 1 [e_rho, de_rho]", 0,
         |m: &PpasmcFmu| match m.params.rbf.input { RbfInput::TrackingError => 0, RbfInput::TransformedError => 1 },
         |m: &mut PpasmcFmu, v| m.set_option("rbf_input", v, &[RbfInput::TrackingError, RbfInput::TransformedError], |p, c| p.rbf.input = c)),
@@ -375,9 +393,9 @@ const PPASMC_FIELDS: &[table::Field<PpasmcFmu>] = &controller_fields!(PpasmcFmu,
     real_param!(PP, "k_s3", "", "Surface gain k_s3 (eq. (25))", params.surface.k_s3),
     real_param!(PP, "k_s4", "", "Weight of xi in the surface, k_s4 (eq. (25))", params.surface.k_s4),
     int_param!("p", "Surface exponent numerator p (odd, 1/2 < p/q < 1)", PP.surface.p as i32,
-        |m: &PpasmcFmu| m.params.surface.p as i32, |m: &mut PpasmcFmu, v| m.params.surface.p = v.max(0) as u32),
+        |m: &PpasmcFmu| m.params.surface.p as i32, |m: &mut PpasmcFmu, v| m.set_count("p", v, |p, n| p.surface.p = n)),
     int_param!("q", "Surface exponent denominator q (odd, coprime with p)", PP.surface.q as i32,
-        |m: &PpasmcFmu| m.params.surface.q as i32, |m: &mut PpasmcFmu, v| m.params.surface.q = v.max(0) as u32),
+        |m: &PpasmcFmu| m.params.surface.q as i32, |m: &mut PpasmcFmu, v| m.set_count("q", v, |p, n| p.surface.q = n)),
     int_param!("compensation_denominator", "Denominator of eqs. (9)-(10): 0 printed 1 - b, 1 symmetric 1 - |b|", 1,
         |m: &PpasmcFmu| match m.params.compensation { CompensationDenominator::Printed => 0, CompensationDenominator::Symmetric => 1 },
         |m: &mut PpasmcFmu, v| m.set_option("compensation_denominator", v, &[CompensationDenominator::Printed, CompensationDenominator::Symmetric], |p, c| p.compensation = c)),
