@@ -54,6 +54,7 @@ test-wine: fmus native-metrics
 
 bench: fmus venv
 	cargo bench --bench closed_loop
+	$(VPY) bench/compare.py
 	$(VPY) bench/fmpy_overhead.py
 
 venv: $(VENV)/.installed

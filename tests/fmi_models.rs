@@ -396,7 +396,11 @@ fn ppasmc_negative_p_fails_exit_initialization_naming_the_value() {
 
 #[test]
 fn ppasmc_negative_rbf_nodes_fails_exit_initialization_naming_the_value() {
-    expect_init_error_int("PPASMC", &[("rbf_nodes", -1)], "rbf_nodes must be >= 0, got -1");
+    expect_init_error_int(
+        "PPASMC",
+        &[("rbf_nodes", -1)],
+        "rbf_nodes must be >= 0, got -1",
+    );
 }
 
 #[test]
