@@ -134,32 +134,7 @@ impl Plant {
 
     /// Right-hand side of eq. (1) at time `t` with the inputs already saturated.
     pub fn derivative(&self, t: f64, s: &QuadState, u: &Command) -> QuadState {
-        self.rhs(self.params.disturbance.at(t), s, u)
-    }
-
-    /// Right-hand side of eq. (1) with the disturbance value `d` already evaluated.
-    fn rhs(&self, d: f64, s: &QuadState, u: &Command) -> QuadState {
-        let p = &self.params;
-        let (sf, cf) = s.att.x.sin_cos();
-        let (st, ct) = s.att.y.sin_cos();
-        let (sp, cp) = s.att.z.sin_cos();
-        let [ix, iy, iz] = p.inertia;
-        let (dphi, dth, dpsi) = (s.rate.x, s.rate.y, s.rate.z);
-        let a = u.u1 / p.m;
-        QuadState {
-            pos: s.vel,
-            att: s.rate,
-            vel: Vector3::new(
-                a * (cf * st * cp + sf * sp) + d,
-                a * (cf * st * sp - sf * cp) + d,
-                a * cf * ct - p.g + d,
-            ),
-            rate: Vector3::new(
-                (iy - iz) / ix * dth * dpsi + u.u_phi / ix + d,
-                (iz - ix) / iy * dphi * dpsi + u.u_theta / iy + d,
-                (ix - iy) / iz * dphi * dth + u.u_psi / iz + d,
-            ),
-        }
+        Held::new(&self.params, u).rhs(self.params.disturbance.at(t), s)
     }
 
     /// Advances from `t` to `t + h` with `cmd` held (and saturated by eq. (2)).
@@ -176,6 +151,7 @@ impl Plant {
             }
         }
         let u = self.params.saturation.apply(cmd);
+        let held = Held::new(&self.params, &u);
         // ⌈h / max_substep⌉, without the extra substep that rounding of e.g. 1.2e-3 / 1e-4
         // (= 12.000000000000002) would add.
         let ratio = h / self.params.max_substep;
@@ -188,7 +164,7 @@ impl Plant {
         for k in 0..n {
             let tk = t + k as f64 * dt;
             let d = [d_start, dist.at(tk + 0.5 * dt), dist.at(tk + dt)];
-            s = self.rk4(dt, d, &s, &u);
+            s = held.rk4(dt, d, &s);
             d_start = d[2];
         }
         let sane = s
@@ -206,19 +182,66 @@ impl Plant {
         self.state = s;
         Ok(())
     }
+}
+
+/// What stays constant over one plant step: the saturated inputs and the coefficients of
+/// eq. (1) computed from them and the parameters.
+struct Held {
+    /// `sat(U1)/m`, m/s².
+    thrust_accel: f64,
+    g: f64,
+    /// `(I_y − I_z)/I_x`, `(I_z − I_x)/I_y`, `(I_x − I_y)/I_z`.
+    gyro: [f64; 3],
+    /// `sat(U_φ)/I_x`, `sat(U_θ)/I_y`, `sat(U_ψ)/I_z`, rad/s².
+    torque_accel: [f64; 3],
+}
+
+impl Held {
+    fn new(p: &PlantParams, u: &Command) -> Self {
+        let [ix, iy, iz] = p.inertia;
+        Held {
+            thrust_accel: u.u1 / p.m,
+            g: p.g,
+            gyro: [(iy - iz) / ix, (iz - ix) / iy, (ix - iy) / iz],
+            torque_accel: [u.u_phi / ix, u.u_theta / iy, u.u_psi / iz],
+        }
+    }
+
+    /// Right-hand side of eq. (1) with the disturbance value `d` already evaluated.
+    fn rhs(&self, d: f64, s: &QuadState) -> QuadState {
+        let (sf, cf) = s.att.x.sin_cos();
+        let (st, ct) = s.att.y.sin_cos();
+        let (sp, cp) = s.att.z.sin_cos();
+        let (dphi, dth, dpsi) = (s.rate.x, s.rate.y, s.rate.z);
+        let a = self.thrust_accel;
+        QuadState {
+            pos: s.vel,
+            att: s.rate,
+            vel: Vector3::new(
+                a * (cf * st * cp + sf * sp) + d,
+                a * (cf * st * sp - sf * cp) + d,
+                a * cf * ct - self.g + d,
+            ),
+            rate: Vector3::new(
+                self.gyro[0] * dth * dpsi + self.torque_accel[0] + d,
+                self.gyro[1] * dphi * dpsi + self.torque_accel[1] + d,
+                self.gyro[2] * dphi * dth + self.torque_accel[2] + d,
+            ),
+        }
+    }
 
     /// One RK4 substep of length `dt`; `d` is the disturbance at its start, middle and end.
-    fn rk4(&self, dt: f64, d: [f64; 3], s: &QuadState, u: &Command) -> QuadState {
+    fn rk4(&self, dt: f64, d: [f64; 3], s: &QuadState) -> QuadState {
         let add = |a: &QuadState, k: &QuadState, c: f64| QuadState {
             pos: a.pos + k.pos * c,
             att: a.att + k.att * c,
             vel: a.vel + k.vel * c,
             rate: a.rate + k.rate * c,
         };
-        let k1 = self.rhs(d[0], s, u);
-        let k2 = self.rhs(d[1], &add(s, &k1, 0.5 * dt), u);
-        let k3 = self.rhs(d[1], &add(s, &k2, 0.5 * dt), u);
-        let k4 = self.rhs(d[2], &add(s, &k3, dt), u);
+        let k1 = self.rhs(d[0], s);
+        let k2 = self.rhs(d[1], &add(s, &k1, 0.5 * dt));
+        let k3 = self.rhs(d[1], &add(s, &k2, 0.5 * dt));
+        let k4 = self.rhs(d[2], &add(s, &k3, dt));
         QuadState {
             pos: s.pos + (k1.pos + 2.0 * k2.pos + 2.0 * k3.pos + k4.pos) * (dt / 6.0),
             att: s.att + (k1.att + 2.0 * k2.att + 2.0 * k3.att + k4.att) * (dt / 6.0),
