@@ -27,8 +27,8 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
-from .closed_loop import COMMANDS, REFERENCE, STATES, default_dist
-from .metrics import TableMetrics, table_metrics
+from .closed_loop import COMMANDS, REFERENCE, STATES, ClosedLoopResult, default_dist
+from .metrics import TableMetrics
 
 #: (component name, FMU file stem) of the three components.
 COMPONENTS = (("reference", "HelixReference"), ("controller", "PPASMC"),
@@ -96,24 +96,7 @@ def build_ssp(path: Path, controller: str = "PPASMC", dist: Optional[Path] = Non
     return path
 
 
-class CosimRun:
-    """Samples of a co-simulation run: plant states and reference at times ``t``."""
-
-    def __init__(self, t: np.ndarray, states: np.ndarray, reference: np.ndarray, step: float):
-        self.t, self.states, self.reference, self.step = t, states, reference, step
-
-    def errors(self) -> np.ndarray:
-        """Errors of x, y, z (m) and psi (rad) against the reference (columns)."""
-        s, r = self.states, self.reference
-        return np.column_stack([s[:, 0] - r[:, 0], s[:, 1] - r[:, 1], s[:, 2] - r[:, 2],
-                                s[:, 5] - r[:, 3]])
-
-    def metrics(self, until: float = 10.0) -> TableMetrics:
-        """Tables 1-2 metrics over the samples with t < until."""
-        return table_metrics(self.t, self.errors(), self.step, until)
-
-
-def run_ssp(path: Path, duration: float = 10.0, step: float = 1e-3) -> CosimRun:
+def run_ssp(path: Path, duration: float = 10.0, step: float = 1e-3) -> ClosedLoopResult:
     """Simulate the SSP with ``fmpy.ssp.simulation.simulate_ssp``.
 
     simulate_ssp records, at the row of time t, the connector values read *after* the step
@@ -125,7 +108,8 @@ def run_ssp(path: Path, duration: float = 10.0, step: float = 1e-3) -> CosimRun:
     t = res["time"] + step
     states = np.column_stack([res[f"plant.{n}"] for n in ("x", "y", "z", "phi", "theta", "psi")])
     reference = np.column_stack([res[f"reference.{n}"] for n in ("x_d", "y_d", "z_d", "psi_d")])
-    return CosimRun(t, _pad_states(states), _pad_reference(reference), step)
+    return ClosedLoopResult(controller=Path(path).stem, step=step, t=t,
+                            states=_pad_states(states), reference=_pad_reference(reference))
 
 
 def _pad_states(pos_att: np.ndarray) -> np.ndarray:
@@ -239,7 +223,7 @@ def _shift_value_references(path: Path) -> None:
             z.writestr(name, data)
 
 
-def run_container(path: Path, duration: float = 10.0, step: float = 1e-3) -> CosimRun:
+def run_container(path: Path, duration: float = 10.0, step: float = 1e-3) -> ClosedLoopResult:
     """Simulate the container FMU with ``fmpy.simulate_fmu`` (one row per step)."""
     from fmpy import simulate_fmu
 
@@ -249,7 +233,8 @@ def run_container(path: Path, duration: float = 10.0, step: float = 1e-3) -> Cos
     t = res["time"]
     states = np.column_stack([res[n] for n in names[:6]])
     reference = np.column_stack([res[n] for n in names[6:]])
-    return CosimRun(t, _pad_states(states), _pad_reference(reference), step)
+    return ClosedLoopResult(controller=Path(path).stem, step=step, t=t,
+                            states=_pad_states(states), reference=_pad_reference(reference))
 
 
 def relative_differences(ours: TableMetrics, direct: TableMetrics,

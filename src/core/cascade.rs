@@ -58,11 +58,7 @@ impl Default for LoopParams {
 
 impl LoopParams {
     pub fn validate(&self) -> Result<(), ParamError> {
-        Check::positive("m", self.m)?;
-        Check::positive("g", self.g)?;
-        for (name, v) in ["I_x", "I_y", "I_z"].iter().zip(self.inertia) {
-            Check::positive(name, v)?;
-        }
+        Check::rigid_body(self.m, self.g, self.inertia)?;
         self.saturation.validate()?;
         Check::open_interval("uz_min_fraction", self.uz_min_fraction, 0.0, 1.0)?;
         Check::positive("filter_omega", self.filter_omega)?;

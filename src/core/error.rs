@@ -67,6 +67,15 @@ impl Check {
             ))
         }
     }
+    /// Mass m (kg), gravity g (m/s²) and the inertias `[I_x, I_y, I_z]` (kg·m²), all > 0.
+    pub fn rigid_body(m: f64, g: f64, inertia: [f64; 3]) -> Result<(), ParamError> {
+        Self::positive("m", m)?;
+        Self::positive("g", g)?;
+        for (name, v) in ["I_x", "I_y", "I_z"].iter().zip(inertia) {
+            Self::positive(name, v)?;
+        }
+        Ok(())
+    }
     pub fn ordered(name: &str, lo: f64, hi: f64) -> Result<(), ParamError> {
         Self::finite(&format!("{name}_min"), lo)?;
         Self::finite(&format!("{name}_max"), hi)?;

@@ -47,11 +47,7 @@ impl Default for PlantParams {
 
 impl PlantParams {
     pub fn validate(&self) -> Result<(), ParamError> {
-        Check::positive("m", self.m)?;
-        Check::positive("g", self.g)?;
-        for (name, v) in ["I_x", "I_y", "I_z"].iter().zip(self.inertia) {
-            Check::positive(name, v)?;
-        }
+        Check::rigid_body(self.m, self.g, self.inertia)?;
         self.saturation.validate()?;
         Check::finite("disturbance_scale", self.disturbance.scale)?;
         Check::positive("max_substep", self.max_substep)
