@@ -7,7 +7,7 @@ VPY := $(VENV)/bin/python
 CARGO_TARGET_DIR ?= target
 export CARGO_TARGET_DIR
 
-.PHONY: paper docs test test-rust test-python bench fmus venv clean native-metrics test-c test-wine
+.PHONY: paper docs test test-rust test-python bench fmus venv clean native-metrics test-c test-wine deps
 
 ## The paper's scenarios through the FMUs with fmpy (Tables 1-2, convergence, printed limits,
 ## out/metrics.json, figures out/fig*.png), cross-checked against the native run in out/native.
@@ -22,7 +22,7 @@ docs: venv
 	PYTHONPATH=python $(VPY) -m quadfmu.fmudocs modelDescription docs/fmus.md
 
 ## Every test: formatting, lints, Rust unit and integration tests, Python tests on the FMUs.
-test: fmus test-rust test-python test-c test-wine
+test: deps fmus test-rust test-python test-c test-wine
 
 test-rust:
 	cargo fmt --all -- --check
@@ -57,7 +57,11 @@ bench: fmus venv
 	$(VPY) bench/compare.py
 	$(VPY) bench/fmpy_overhead.py
 
-venv: $(VENV)/.installed
+## Debian packages and rustup pieces a fresh machine may lack (build/install-deps.sh).
+deps:
+	bash build/install-deps.sh
+
+venv: deps $(VENV)/.installed
 $(VENV)/.installed: requirements.txt
 	$(PYTHON) -m venv $(VENV)
 	$(VPY) -m pip install -q --upgrade pip
@@ -65,7 +69,7 @@ $(VENV)/.installed: requirements.txt
 	touch $@
 
 ## FMUs under dist/ (built by build/package.py).
-fmus:
+fmus: deps
 	$(PYTHON) build/package.py
 
 clean:
