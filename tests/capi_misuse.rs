@@ -133,7 +133,7 @@ fn null_arguments_are_refused() {
 #[test]
 fn unknown_names_and_types() {
     unsafe {
-        let mut h = 1 as *mut QfModel;
+        let mut h = std::ptr::dangling_mut::<QfModel>();
         expect(
             qf_model_new(c("Quadrotor").as_ptr(), &mut h),
             QfStatus::NotFound,
