@@ -11,9 +11,6 @@ here. This module checks the three-FMU loop (HelixReference -> controller <- Qua
   the bit; two loops interleaved equal the same loops run one after the other;
   ``fmi2Reset`` reproduces the first run to the bit.
 """
-import json
-import os
-import subprocess
 import sys
 from pathlib import Path
 
@@ -51,17 +48,12 @@ PRINTED = {"U1_min": -20.0, "U1_max": 20.0}
 
 
 @pytest.fixture(scope="session")
-def native(tmp_path_factory):
-    """metrics.json of `cargo run --release --bin paper -- <tmpdir>` (run once)."""
-    out = tmp_path_factory.mktemp("native")
-    subprocess.run(
-        ["cargo", "run", "--release", "--quiet", "--bin", "paper", "--", str(out)],
-        cwd=ROOT, check=True, stdout=subprocess.DEVNULL, env=os.environ.copy(),
-    )
-    doc = json.loads((out / "metrics.json").read_text())
-    assert doc["metrics_window_s"] == METRICS_WINDOW
-    doc["scenarios"]["dir"] = out
-    return doc["scenarios"]
+def native(native_document):
+    """The scenarios of the native run's metrics.json (conftest.py), plus its folder."""
+    assert native_document["metrics_window_s"] == METRICS_WINDOW
+    scenarios = dict(native_document["scenarios"])
+    scenarios["dir"] = native_document["dir"]
+    return scenarios
 
 
 def assert_metrics_match(ours, theirs, what):

@@ -107,12 +107,11 @@ def test_native_comparison_detects_differences(paper_run):
     assert not ok
 
 
-def test_native_run_agrees_when_available(paper_run):
-    native = ROOT / "out" / "native" / "metrics.json"
-    if not native.exists():
-        pytest.skip("no out/native/metrics.json (make paper writes it)")
-    _, ok = report.format_native_agreement(paper_run.document(), json.loads(native.read_text()))
-    assert ok
+def test_every_summary_number_agrees_with_the_native_run(paper_run, native_document):
+    """Both scenarios, every controller, every number of the summary (1e-9)."""
+    native = {k: v for k, v in native_document.items() if k != "dir"}
+    text, ok = report.format_native_agreement(paper_run.document(), native)
+    assert ok, text
 
 
 FIGS = ("fig1", "fig2", "fig3", "fig3_printed", "fig4", "fig5")
