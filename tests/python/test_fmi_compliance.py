@@ -50,6 +50,19 @@ def test_archive_layout(fmu):
     assert f"binaries/linux64/{fmu.stem}.so" in names
 
 
+#: Shared libraries a linux64 binary may load: the C library and what every Linux has with it.
+SYSTEM_LIBS = {"linux-vdso.so.1", "libc.so.6", "libm.so.6", "libgcc_s.so.1",
+               "ld-linux-x86-64.so.2", "libpthread.so.0", "libdl.so.2", "librt.so.1"}
+
+
+def test_linux64_binary_needs_only_system_libraries(fmu, tmp_path):
+    so = tmp_path / f"{fmu.stem}.so"
+    so.write_bytes(zipfile.ZipFile(fmu).read(f"binaries/linux64/{fmu.stem}.so"))
+    out = subprocess.run(["ldd", str(so)], capture_output=True, text=True, check=True).stdout
+    libs = {Path(line.split()[0]).name for line in out.splitlines() if line.strip()}
+    assert libs and libs <= SYSTEM_LIBS, f"{fmu.stem}: {sorted(libs - SYSTEM_LIBS)}\n{out}"
+
+
 def test_default_experiment_simulates(fmu):
     md = read_model_description(str(fmu))
     result = simulate_fmu(str(fmu))
