@@ -283,31 +283,11 @@ unsafe fn str_arg<'a>(p: *const c_char, what: &str) -> Result<&'a str, Fail> {
 }
 
 unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], Fail> {
-    if n == 0 {
-        Ok(&[])
-    } else if p.is_null() {
-        err(
-            QfStatus::NullArgument,
-            format!("{} is NULL with n = {}", what, n),
-        )
-    } else {
-        // SAFETY: non-NULL and, per the contract, valid for n elements.
-        Ok(unsafe { std::slice::from_raw_parts(p, n) })
-    }
+    unsafe { crate::fmi::cslice::slice(p, n, what) }.or_else(|m| err(QfStatus::NullArgument, m))
 }
 
 unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], Fail> {
-    if n == 0 {
-        Ok(&mut [])
-    } else if p.is_null() {
-        err(
-            QfStatus::NullArgument,
-            format!("{} is NULL with n = {}", what, n),
-        )
-    } else {
-        // SAFETY: non-NULL and, per the contract, valid for n elements, not aliased.
-        Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
-    }
+    unsafe { crate::fmi::cslice::slice_mut(p, n, what) }.or_else(|m| err(QfStatus::NullArgument, m))
 }
 
 /// The variable called `name` of the handle's model.

@@ -299,25 +299,11 @@ unsafe fn guarded(
 
 /// A slice from a C array, or an error if it is NULL with `n > 0`.
 unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], Fail> {
-    if n == 0 {
-        Ok(&[])
-    } else if p.is_null() {
-        fail(format!("{} is NULL with n = {}", what, n))
-    } else {
-        // SAFETY: non-NULL and, per the FMI contract, valid for n elements.
-        Ok(unsafe { std::slice::from_raw_parts(p, n) })
-    }
+    unsafe { super::cslice::slice(p, n, what) }.or_else(fail)
 }
 
 unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], Fail> {
-    if n == 0 {
-        Ok(&mut [])
-    } else if p.is_null() {
-        fail(format!("{} is NULL with n = {}", what, n))
-    } else {
-        // SAFETY: non-NULL and, per the FMI contract, valid for n elements, not aliased.
-        Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
-    }
+    unsafe { super::cslice::slice_mut(p, n, what) }.or_else(fail)
 }
 
 // ----------------------------------------------------------------------------------------

@@ -68,6 +68,7 @@
 //! or fail (2), or `exit_initialization` fail (3); see [`models::passthrough`].
 
 pub mod api;
+pub(crate) mod cslice;
 pub mod model;
 pub mod models;
 pub mod state;
