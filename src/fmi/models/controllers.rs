@@ -277,11 +277,7 @@ macro_rules! controller_fields {
     };
 }
 
-const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment {
-    start: 0.0,
-    stop: 10.0,
-    step: 1e-3,
-};
+const DEFAULT_EXPERIMENT: DefaultExperiment = super::PAPER_EXPERIMENT;
 
 /// Implements [`FmuModel`] for one controller adapter from its table.
 macro_rules! controller_fmu {

@@ -2,7 +2,16 @@
 //! implementing [`FmuModel`](super::model::FmuModel)), its `mod` line and one line in
 //! [`MODELS`].
 
-use super::model::ModelEntry;
+use super::model::{DefaultExperiment, ModelEntry};
+use crate::core::scenario::{CONTROL_STEP, PAPER_DURATION};
+
+/// The default experiment of the paper's FMUs: the metrics window of Tables 1–2 at the control
+/// step of the native run.
+pub(crate) const PAPER_EXPERIMENT: DefaultExperiment = DefaultExperiment {
+    start: 0.0,
+    stop: PAPER_DURATION,
+    step: CONTROL_STEP,
+};
 
 pub mod controllers;
 pub mod passthrough;

@@ -128,11 +128,7 @@ impl FmuModel for PlantFmu {
     const DESCRIPTION: &'static str =
         "6-DOF quadrotor of Li et al. (2026), eqs. (1)-(3), with input saturation and the section-4 disturbance";
     const VARIABLES: &'static [Variable] = &VARIABLES;
-    const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment {
-        start: 0.0,
-        stop: 10.0,
-        step: 1e-3,
-    };
+    const DEFAULT_EXPERIMENT: DefaultExperiment = super::PAPER_EXPERIMENT;
 
     fn new() -> Self {
         Self {

@@ -80,11 +80,7 @@ impl FmuModel for HelixFmu {
     const DESCRIPTION: &'static str =
         "Reference trajectory of section 4 (helix, constant yaw) with first and second derivatives";
     const VARIABLES: &'static [Variable] = &VARIABLES;
-    const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment {
-        start: 0.0,
-        stop: 10.0,
-        step: 1e-3,
-    };
+    const DEFAULT_EXPERIMENT: DefaultExperiment = super::PAPER_EXPERIMENT;
 
     fn new() -> Self {
         Self {
