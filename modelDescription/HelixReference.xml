@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HelixReference"
-  guid="{f14676f2-1cc9-ea43-dc19-c17f64a1fa37}"
+  guid="{42f20410-d105-65a3-3a89-79a64b8f4d49}"
   description="Reference trajectory of section 4 (helix, constant yaw) with first and second derivatives"
   generationTool="quadfmu 0.1.0"
   variableNamingConvention="structured"
@@ -241,7 +241,7 @@
     </ScalarVariable>
     <!-- index 20 -->
     <ScalarVariable
-      name="psi_0"
+      name="psi_d_value"
       valueReference="19"
       description="Constant desired yaw psi_d"
       causality="parameter"

@@ -548,7 +548,7 @@ fn outputs_before_initialization_with_bad_parameters_are_zero_not_nan() {
 fn helix_nan_parameter_is_refused_at_set() {
     let f = Fmu::of(HELIX, "a");
     f.enter_init();
-    for name in ["amp_x", "omega", "climb_rate", "z_offset", "psi_0"] {
+    for name in ["amp_x", "omega", "climb_rate", "z_offset", "psi_d_value"] {
         assert_eq!(f.set_named(name, f64::NAN), fmi2Error);
         f.expect(fmi2Error, &format!("fmi2SetReal: {name} (vr "));
         f.expect(fmi2Error, "value NaN is not finite; nothing was set");
