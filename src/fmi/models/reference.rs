@@ -71,7 +71,13 @@ const FIELDS: &[table::Field<HelixFmu>] = &[
     real_param!(H, "x_offset", "m", "Offset of x_d", params.offset[0]),
     real_param!(H, "y_offset", "m", "Offset of y_d", params.offset[1]),
     real_param!(H, "z_offset", "m", "Offset of z_d", params.offset[2]),
-    real_param!(H, "psi_d_value", "rad", "Constant desired yaw psi_d", params.psi),
+    real_param!(
+        H,
+        "psi_d_value",
+        "rad",
+        "Constant desired yaw psi_d",
+        params.psi
+    ),
 ];
 static VARIABLES: [Variable; FIELDS.len()] = table::variables(FIELDS);
 
