@@ -1092,3 +1092,33 @@ fn printed_limits_ppasmc_loop_does_not_return_nan_with_ok() {
         assert!(smp.iter().all(|b| f64::from_bits(*b).is_finite()));
     }
 }
+
+// ------------------------------------------------------------------ start time
+
+/// An experiment that starts at t0 = 2 s: the reference and the plant's disturbance output
+/// are those of t0 before the first step, and of t0 + h after it.
+#[test]
+fn outputs_follow_the_start_time_of_fmi2setupexperiment() {
+    use quadfmu::core::disturbance::Disturbance;
+    use quadfmu::core::reference::Helix;
+    let t0 = 2.0;
+    for (model, name, want) in [
+        (HELIX, "x_d", Helix::DEFAULT.at(t0).pos.x),
+        (PLANT, "disturbance", Disturbance::default().at(t0)),
+    ] {
+        let f = Fmu::of(model, "a");
+        assert_eq!(
+            unsafe { fmi2SetupExperiment(f.c, 0, 0.0, t0, 0, 0.0) },
+            fmi2OK
+        );
+        assert_eq!(unsafe { fmi2EnterInitializationMode(f.c) }, fmi2OK);
+        assert_eq!(f.exit_init(), fmi2OK);
+        assert_eq!(f.get_real(f.vr(name)), want, "{model}.{name} at t0");
+        assert_eq!(f.step(t0, H), fmi2OK);
+        let after = match model {
+            HELIX => Helix::DEFAULT.at(t0 + H).pos.x,
+            _ => Disturbance::default().at(t0 + H),
+        };
+        assert_eq!(f.get_real(f.vr(name)), after, "{model}.{name} at t0 + h");
+    }
+}

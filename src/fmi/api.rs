@@ -479,6 +479,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
             }
             inst.core.time = startTime;
             inst.core.stop_time = stop;
+            inst.core.model.set_start_time(startTime);
             Ok(Status::Ok)
         })
     }

@@ -52,6 +52,10 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
         false
     }
 
+    /// `fmi2SetupExperiment`: the time of the first communication point, s. Models whose
+    /// outputs depend on time take it here (default: nothing to do).
+    fn set_start_time(&mut self, _start: f64) {}
+
     /// `fmi2ExitInitializationMode`: validate the parameters and build the core objects.
     /// An `Err` becomes a logged `fmi2Error` and the instance goes to the error state.
     fn exit_initialization(&mut self) -> Result<(), String>;
@@ -74,6 +78,7 @@ pub trait DynModel: Send {
     fn set_integer(&mut self, vr: ValueReference, value: i32) -> bool;
     fn get_boolean(&self, vr: ValueReference) -> Option<bool>;
     fn set_boolean(&mut self, vr: ValueReference, value: bool) -> bool;
+    fn set_start_time(&mut self, start: f64);
     fn exit_initialization(&mut self) -> Result<(), String>;
     fn update_parameters(&mut self) -> Result<(), String>;
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String>;
@@ -101,6 +106,9 @@ impl<M: FmuModel> DynModel for M {
     }
     fn set_boolean(&mut self, vr: ValueReference, value: bool) -> bool {
         FmuModel::set_boolean(self, vr, value)
+    }
+    fn set_start_time(&mut self, start: f64) {
+        FmuModel::set_start_time(self, start)
     }
     fn exit_initialization(&mut self) -> Result<(), String> {
         FmuModel::exit_initialization(self)

@@ -293,6 +293,10 @@ macro_rules! controller_fmu {
                 Self::fresh()
             }
             table_accessors!($fields);
+            fn set_start_time(&mut self, start: f64) {
+                self.time = start;
+                self.invalidate();
+            }
             fn exit_initialization(&mut self) -> Result<(), String> {
                 self.init()
             }

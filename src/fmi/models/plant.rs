@@ -142,6 +142,10 @@ impl FmuModel for PlantFmu {
 
     table_accessors!(FIELDS);
 
+    fn set_start_time(&mut self, start: f64) {
+        self.time = start;
+    }
+
     fn exit_initialization(&mut self) -> Result<(), String> {
         let plant =
             Plant::new(self.params, QuadState::from_array(&self.x0)).map_err(|e| e.to_string())?;

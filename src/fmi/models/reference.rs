@@ -97,6 +97,10 @@ impl FmuModel for HelixFmu {
 
     table_accessors!(FIELDS);
 
+    fn set_start_time(&mut self, start: f64) {
+        self.time = start;
+    }
+
     fn exit_initialization(&mut self) -> Result<(), String> {
         self.params.validate().map_err(|e| e.to_string())
     }
