@@ -98,16 +98,7 @@ impl Apid {
             pid[i] = kp * ei + ki * self.integral[i] + kd * dei;
             (d[2] - f[i] - (1.0 + self.kappa[i]) * pid[i]) / g[i]
         });
-        let out = ControlOutput {
-            command: cas.command,
-            phi_d: cas.attitude.phi_d,
-            theta_d: cas.attitude.theta_d,
-            error: e,
-            s: pid,
-            saturated: cascade::saturated(&lp.saturation, &cas.command),
-            uz_floored: cas.attitude.uz_floored,
-            ..ControlOutput::default()
-        };
+        let out = cas.output(lp, e, pid);
         Sample {
             out,
             raw: [cas.attitude.phi_d, cas.attitude.theta_d],

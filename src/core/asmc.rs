@@ -105,16 +105,7 @@ impl Asmc {
             let switching = self.k_hat[i] * (si / p.phi).clamp(-1.0, 1.0);
             (d[2] - f[i] - w * dei - w * si - switching) / g[i]
         });
-        let out = ControlOutput {
-            command: cas.command,
-            phi_d: cas.attitude.phi_d,
-            theta_d: cas.attitude.theta_d,
-            error: e,
-            s,
-            saturated: cascade::saturated(&lp.saturation, &cas.command),
-            uz_floored: cas.attitude.uz_floored,
-            ..ControlOutput::default()
-        };
+        let out = cas.output(lp, e, s);
         Sample {
             out,
             dk,

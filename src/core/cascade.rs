@@ -2,6 +2,7 @@
 //! the controller assumes, eq. (4) with its derivation, and the command filter that supplies
 //! the attitude commands' derivatives.
 
+use super::controller::ControlOutput;
 use super::error::{Check, ParamError};
 use super::types::{Command, QuadState, Saturation};
 use nalgebra::{Vector3, Vector6};
@@ -204,6 +205,24 @@ pub struct CascadeEval {
     pub u_pos: Vector3<f64>,
     /// `[x1d, ẋ1d, ẍ1d]` per axis.
     pub desired: [[f64; 3]; 6],
+}
+
+impl CascadeEval {
+    /// The outputs every controller reports: the commands, eq. (4)'s attitude commands, the
+    /// saturation flags, and the controller's own errors and feedback signals `s`; the
+    /// PPASMC-only diagnostics are left at zero.
+    pub fn output(&self, lp: &LoopParams, error: [f64; 6], s: [f64; 6]) -> ControlOutput {
+        ControlOutput {
+            command: self.command,
+            phi_d: self.attitude.phi_d,
+            theta_d: self.attitude.theta_d,
+            error,
+            s,
+            saturated: saturated(&lp.saturation, &self.command),
+            uz_floored: self.attitude.uz_floored,
+            ..ControlOutput::default()
+        }
+    }
 }
 
 pub fn cascade(

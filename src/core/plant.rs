@@ -128,11 +128,6 @@ impl Plant {
         self.disturbance
     }
 
-    /// Right-hand side of eq. (1) at time `t` with the inputs already saturated.
-    pub fn derivative(&self, t: f64, s: &QuadState, u: &Command) -> QuadState {
-        Held::new(&self.params, u).rhs(self.params.disturbance.at(t), s)
-    }
-
     /// Advances from `t` to `t + h` with `cmd` held (and saturated by eq. (2)).
     pub fn step(&mut self, t: f64, h: f64, cmd: &Command) -> Result<(), PlantError> {
         if !(h.is_finite() && h > 0.0) {

@@ -318,19 +318,13 @@ impl Ppasmc {
         let d_xi = std::array::from_fn(|i| -p.k_xi * self.channels[i].xi + du[i]);
 
         let out = ControlOutput {
-            command,
-            phi_d: cas.attitude.phi_d,
-            theta_d: cas.attitude.theta_d,
-            error: ch.map(|c| c.e1),
-            s: ch.map(|c| c.s),
             d_hat: ch.map(|c| c.d_hat),
             xi: std::array::from_fn(|i| self.channels[i].xi),
             envelope_lower: ch.map(|c| c.lower),
             envelope_upper: ch.map(|c| c.upper),
             rho_c: std::array::from_fn(|i| self.channels[i].rho_c),
-            saturated: cascade::saturated(&lp.saturation, &command),
             envelope_violation: ch.iter().any(|c| c.violated),
-            uz_floored: cas.attitude.uz_floored,
+            ..cas.output(lp, ch.map(|c| c.e1), ch.map(|c| c.s))
         };
         Sample {
             out,
