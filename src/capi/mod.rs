@@ -699,9 +699,9 @@ pub unsafe extern "C" fn qf_run_case(spec: *const c_char, out: *mut *const c_cha
         let text = unsafe { name_arg(spec, "spec") }?;
         let spec: crate::model::master::CaseSpec = serde_json::from_str(text)
             .or_else(|e| err(QfStatus::InvalidArgument, format!("spec: {e}")))?;
-        let result =
-            crate::model::master::run_case(&spec).or_else(|m| err(QfStatus::InvalidArgument, m))?;
-        give_text(out, &to_json(&result.summary)?);
+        let summary = crate::model::master::summarize_case(&spec)
+            .or_else(|m| err(QfStatus::InvalidArgument, m))?;
+        give_text(out, &to_json(&summary)?);
         Ok(())
     })
 }

@@ -2,29 +2,89 @@
 
 use serde::{Deserialize, Serialize};
 
+/// The running sums of eqs. (37)–(38) over the samples of one error, in sample order (the
+/// slice functions below and a run's summary, sample by sample, share them: the same figures
+/// to the bit).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ErrorSums {
+    squares: f64,
+    abs: f64,
+    n: usize,
+}
+
+impl ErrorSums {
+    pub fn push(&mut self, e: f64) {
+        self.squares += e * e;
+        self.abs += e.abs();
+        self.n += 1;
+    }
+    /// RMSE of eq. (37); 0 without samples.
+    pub fn rmse(&self) -> f64 {
+        if self.n == 0 {
+            return 0.0;
+        }
+        (self.squares / self.n as f64).sqrt()
+    }
+    /// IAE of eq. (38), `∫|e| dt`, as the rectangle sum over samples spaced `dt` apart.
+    pub fn iae(&self, dt: f64) -> f64 {
+        self.abs * dt
+    }
+}
+
+fn sums(e: &[f64]) -> ErrorSums {
+    let mut s = ErrorSums::default();
+    e.iter().for_each(|&v| s.push(v));
+    s
+}
+
 /// RMSE of eq. (37) over the samples `e_k = y_k − y_d,k`.
 pub fn rmse(e: &[f64]) -> f64 {
-    if e.is_empty() {
-        return 0.0;
-    }
-    (e.iter().map(|v| v * v).sum::<f64>() / e.len() as f64).sqrt()
+    sums(e).rmse()
 }
 
 /// IAE of eq. (38), `∫|e| dt`, as the rectangle sum over samples spaced `dt` apart (the same
 /// samples as the RMSE).
 pub fn iae(e: &[f64], dt: f64) -> f64 {
-    e.iter().map(|v| v.abs()).sum::<f64>() * dt
+    sums(e).iae(dt)
+}
+
+/// The last exit of an error from a band, sample by sample: the convergence time is the first
+/// sample time after which |e| stays within the band to the end.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct BandExit {
+    /// The last sample pushed was outside the band.
+    outside: bool,
+    /// Some sample was outside the band.
+    ever_outside: bool,
+    /// The time of the sample after the last one outside.
+    back_at: Option<f64>,
+}
+
+impl BandExit {
+    pub fn push(&mut self, t: f64, e: f64, band: f64) {
+        if self.outside {
+            self.back_at = Some(t);
+        }
+        self.outside = e.abs() > band;
+        self.ever_outside |= self.outside;
+    }
+    /// The convergence time, given the first sample's time; `None` if the last sample is
+    /// outside the band (or there was none).
+    pub fn time(&self, first: Option<f64>) -> Option<f64> {
+        match (self.outside, self.ever_outside) {
+            (true, _) => None,
+            (false, false) => first,
+            (false, true) => self.back_at,
+        }
+    }
 }
 
 /// The first sample time after which |e| stays within `band` to the end; `None` if the last
 /// sample is outside it.
 pub fn convergence_time(t: &[f64], e: &[f64], band: f64) -> Option<f64> {
-    let last_out = e.iter().rposition(|v| v.abs() > band);
-    match last_out {
-        None => t.first().copied(),
-        Some(k) if k + 1 < t.len() => Some(t[k + 1]),
-        Some(_) => None,
-    }
+    let mut exit = BandExit::default();
+    t.iter().zip(e).for_each(|(&t, &e)| exit.push(t, e, band));
+    exit.time(t.first().copied())
 }
 
 /// The axes of Tables 1–2.
@@ -44,8 +104,13 @@ pub struct TableMetrics {
 impl TableMetrics {
     /// From the error series of x, y, z, ψ sampled every `dt`.
     pub fn from_errors(errors: [&[f64]; 4], dt: f64) -> Self {
-        let rmse = errors.map(rmse);
-        let iae = errors.map(|e| iae(e, dt));
+        Self::from_sums(errors.map(sums), dt)
+    }
+
+    /// From the running sums of x, y, z and ψ over samples `dt` apart.
+    pub fn from_sums(sums: [ErrorSums; 4], dt: f64) -> Self {
+        let rmse = sums.map(|s| s.rmse());
+        let iae = sums.map(|s| s.iae(dt));
         Self {
             rmse,
             iae,

@@ -3,7 +3,7 @@
 //! the same numbers.
 
 use super::controller::{ControlOutput, Controller};
-use super::metrics::{self, TableMetrics};
+use super::metrics::{BandExit, ErrorSums, TableMetrics};
 use super::plant::{Plant, PlantParams};
 use super::reference::Helix;
 use super::types::{Command, QuadState, ReferenceSample, Saturation};
@@ -93,31 +93,44 @@ impl Trace {
         }
     }
 
-    /// Tracking error of axis `i` (x, y, z, φ, θ, ψ) against the *reference*: position
-    /// against x_d, y_d, z_d; φ, θ against the raw eq. (4) commands; ψ against ψ_d.
+    /// Tracking error of axis `i` (x, y, z, φ, θ, ψ) at every sample ([`tracking_errors`]).
     pub fn error(&self, i: usize) -> Vec<f64> {
         (0..self.t.len())
-            .map(|k| {
-                let (x, r, o) = (&self.state[k], &self.reference[k], &self.output[k]);
-                match i {
-                    0..=2 => x.pos[i] - r.pos[i],
-                    3 => x.att.x - o.phi_d,
-                    4 => x.att.y - o.theta_d,
-                    _ => x.att.z - r.psi[0],
-                }
-            })
+            .map(|k| tracking_errors(&self.state[k], &self.reference[k], &self.output[k])[i])
             .collect()
     }
 
     /// Tables 1–2 metrics over the samples with t < `until`.
     pub fn table_metrics(&self, until: f64, dt: f64) -> TableMetrics {
-        let n = self.t.iter().take_while(|&&t| t < until - 1e-12).count();
-        let e: Vec<Vec<f64>> = [0, 1, 2, 5]
-            .iter()
-            .map(|&i| self.error(i)[..n].to_vec())
-            .collect();
-        TableMetrics::from_errors([&e[0], &e[1], &e[2], &e[3]], dt)
+        self.builder(dt, until).table()
     }
+
+    /// A [`SummaryBuilder`] fed every sample of the trace.
+    fn builder(&self, h: f64, metrics_until: f64) -> SummaryBuilder {
+        let mut b = SummaryBuilder::new(h, metrics_until);
+        for k in 0..self.t.len() {
+            b.push(
+                self.t[k],
+                &self.state[k],
+                &self.reference[k],
+                &self.output[k],
+            );
+        }
+        b
+    }
+}
+
+/// Tracking errors of x, y, z, φ, θ, ψ against the *reference*: position against x_d, y_d,
+/// z_d; φ, θ against the raw eq. (4) commands; ψ against ψ_d. m and rad.
+pub fn tracking_errors(x: &QuadState, r: &ReferenceSample, o: &ControlOutput) -> [f64; 6] {
+    [
+        x.pos.x - r.pos.x,
+        x.pos.y - r.pos.y,
+        x.pos.z - r.pos.z,
+        x.att.x - o.phi_d,
+        x.att.y - o.theta_d,
+        x.att.z - r.psi[0],
+    ]
 }
 
 /// Result of a run.
@@ -297,64 +310,127 @@ pub const BAND_ATTITUDE: f64 = 0.02;
 
 impl Run {
     pub fn summary(&self, scn: &Scenario, metrics_until: f64) -> Summary {
-        let tr = &self.trace;
-        let h = scn.control_step;
-        let errors: Vec<Vec<f64>> = (0..6).map(|i| tr.error(i)).collect();
-        let conv = |axes: std::ops::Range<usize>, band: f64| -> Option<f64> {
-            axes.map(|i| metrics::convergence_time(&tr.t, &errors[i], band))
+        self.trace
+            .builder(scn.control_step, metrics_until)
+            .finish(scn, &self.outcome)
+    }
+}
+
+/// A run's [`Summary`], built sample by sample: [`Run::summary`] feeds it a trace, and a
+/// master that keeps no trace feeds it each sample as it goes (the same figures to the bit).
+#[derive(Debug, Clone)]
+pub struct SummaryBuilder {
+    h: f64,
+    metrics_until: f64,
+    /// The samples so far are all before `metrics_until`.
+    in_window: bool,
+    /// x, y, z, ψ over the metrics window (Tables 1–2).
+    table: [ErrorSums; 4],
+    /// x, y, z, φ, θ, ψ against their bands.
+    exits: [BandExit; 6],
+    max_abs_error: [f64; 6],
+    max_abs_xi: [f64; 6],
+    saturated: [usize; 4],
+    envelope_violated: usize,
+    max_tilt: f64,
+    loss_of_control_at: Option<f64>,
+    non_finite: bool,
+    first_t: Option<f64>,
+    last_t: Option<f64>,
+}
+
+impl SummaryBuilder {
+    /// For samples `h` apart (s), the table metrics over those with t < `metrics_until`.
+    pub fn new(h: f64, metrics_until: f64) -> Self {
+        Self {
+            h,
+            metrics_until,
+            in_window: true,
+            table: Default::default(),
+            exits: Default::default(),
+            max_abs_error: [0.0; 6],
+            max_abs_xi: [0.0; 6],
+            saturated: [0; 4],
+            envelope_violated: 0,
+            max_tilt: 0.0,
+            loss_of_control_at: None,
+            non_finite: false,
+            first_t: None,
+            last_t: None,
+        }
+    }
+
+    /// The sample at `t`: the plant state, the reference and the controller's output.
+    pub fn push(&mut self, t: f64, x: &QuadState, r: &ReferenceSample, o: &ControlOutput) {
+        let e = tracking_errors(x, r, o);
+        self.in_window &= t < self.metrics_until - 1e-12;
+        if self.in_window {
+            for (sums, &i) in self.table.iter_mut().zip(&[0, 1, 2, 5]) {
+                sums.push(e[i]);
+            }
+        }
+        for (i, &e) in e.iter().enumerate() {
+            let band = if i < 3 { BAND_POSITION } else { BAND_ATTITUDE };
+            self.exits[i].push(t, e, band);
+            self.max_abs_error[i] = self.max_abs_error[i].max(e.abs());
+            self.max_abs_xi[i] = self.max_abs_xi[i].max(o.xi[i].abs());
+        }
+        for (n, &sat) in self.saturated.iter_mut().zip(&o.saturated) {
+            *n += sat as usize;
+        }
+        self.envelope_violated += o.envelope_violation as usize;
+        self.max_tilt = self.max_tilt.max(x.att.x.abs()).max(x.att.y.abs());
+        if self.loss_of_control_at.is_none()
+            && x.att.x.abs().max(x.att.y.abs()) > std::f64::consts::FRAC_PI_2
+        {
+            self.loss_of_control_at = Some(t);
+        }
+        self.non_finite |= !x.is_finite()
+            || o.error
+                .iter()
+                .chain(&o.s)
+                .chain(&o.d_hat)
+                .chain(&o.xi)
+                .chain(&o.envelope_lower)
+                .chain(&o.envelope_upper)
+                .any(|v| !v.is_finite());
+        self.first_t.get_or_insert(t);
+        self.last_t = Some(t);
+    }
+
+    /// Tables 1–2 metrics of the samples pushed.
+    pub fn table(&self) -> TableMetrics {
+        TableMetrics::from_sums(self.table, self.h)
+    }
+
+    /// The summary of the samples pushed, for a run of `scn` that ended with `outcome`.
+    pub fn finish(&self, scn: &Scenario, outcome: &Outcome) -> Summary {
+        let h = self.h;
+        let complete = matches!(outcome, Outcome::Completed);
+        // every axis of `axes` converged: the latest of their times
+        let conv = |axes: std::ops::Range<usize>| -> Option<f64> {
+            if !complete {
+                return None;
+            }
+            axes.map(|i| self.exits[i].time(self.first_t))
                 .try_fold(0.0f64, |acc, c| c.map(|c| acc.max(c)))
         };
-        let complete = matches!(self.outcome, Outcome::Completed);
-        let max_abs = |f: &dyn Fn(usize) -> Vec<f64>| -> [f64; 6] {
-            std::array::from_fn(|i| f(i).iter().fold(0.0f64, |m, v| m.max(v.abs())))
-        };
-        let non_finite = tr.state.iter().any(|s| !s.is_finite())
-            || tr.output.iter().any(|o| {
-                o.error
-                    .iter()
-                    .chain(&o.s)
-                    .chain(&o.d_hat)
-                    .chain(&o.xi)
-                    .chain(&o.envelope_lower)
-                    .chain(&o.envelope_upper)
-                    .any(|v| !v.is_finite())
-            });
         Summary {
-            table: tr.table_metrics(metrics_until, h),
-            convergence_position: if complete {
-                conv(0..3, BAND_POSITION)
-            } else {
-                None
-            },
-            convergence_attitude: if complete {
-                conv(3..6, BAND_ATTITUDE)
-            } else {
-                None
-            },
+            table: self.table(),
+            convergence_position: conv(0..3),
+            convergence_attitude: conv(3..6),
             band_position: BAND_POSITION,
             band_attitude: BAND_ATTITUDE,
-            time_saturated: std::array::from_fn(|c| {
-                tr.output.iter().filter(|o| o.saturated[c]).count() as f64 * h
-            }),
-            max_abs_error: max_abs(&|i| errors[i].clone()),
-            time_envelope_violated: tr.output.iter().filter(|o| o.envelope_violation).count()
-                as f64
-                * h,
-            max_abs_xi: max_abs(&|i| tr.output.iter().map(|o| o.xi[i]).collect()),
-            max_tilt: tr
-                .state
-                .iter()
-                .fold(0.0f64, |m, s| m.max(s.att.x.abs()).max(s.att.y.abs())),
-            loss_of_control_at: tr
-                .state
-                .iter()
-                .zip(&tr.t)
-                .find(|(s, _)| s.att.x.abs().max(s.att.y.abs()) > std::f64::consts::FRAC_PI_2)
-                .map(|(_, &t)| t),
-            non_finite,
-            duration: tr.t.last().map_or(0.0, |t| t + h),
+            time_saturated: self.saturated.map(|n| n as f64 * h),
+            max_abs_error: self.max_abs_error,
+            time_envelope_violated: self.envelope_violated as f64 * h,
+            max_abs_xi: self.max_abs_xi,
+            max_tilt: self.max_tilt,
+            loss_of_control_at: self.loss_of_control_at,
+            non_finite: self.non_finite,
+            duration: self.last_t.map_or(0.0, |t| t + h),
             thrust_limits: scn.plant.saturation.u1,
-            outcome: self.outcome.clone(),
+            outcome: outcome.clone(),
         }
     }
 }

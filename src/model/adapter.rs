@@ -89,15 +89,56 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     fn validate_restored(&self, initialized: bool) -> Result<(), String>;
 }
 
-/// Object-safe view of a [`Model`], implemented for every one. Getters and setters take a
-/// value reference the caller has already checked.
+/// A getter's refusal: the value reference, and its value if the model provides it but it is
+/// not finite.
+pub type Refused<T> = (ValueReference, Option<T>);
+
+/// Object-safe view of a [`Model`], implemented for every one. Getters and setters take
+/// value references the caller has already checked, and move a whole slice per call (one
+/// dynamic call per exchange, not per value). A getter stops at the first value reference the
+/// model does not provide, `Err((vr, None))`, or whose Real is not finite, `Err((vr,
+/// Some(value)))`, and writes nothing of it; a setter stops at the first it does not accept,
+/// `Err(vr)`, having set the ones before it.
 pub trait DynModel: Send {
-    fn get_real(&self, vr: ValueReference) -> Option<f64>;
-    fn set_real(&mut self, vr: ValueReference, value: f64) -> bool;
-    fn get_integer(&self, vr: ValueReference) -> Option<i32>;
-    fn set_integer(&mut self, vr: ValueReference, value: i32) -> bool;
-    fn get_boolean(&self, vr: ValueReference) -> Option<bool>;
-    fn set_boolean(&mut self, vr: ValueReference, value: bool) -> bool;
+    fn get_reals(&self, vrs: &[ValueReference], out: &mut [f64]) -> Result<(), Refused<f64>>;
+    fn set_reals(&mut self, vrs: &[ValueReference], values: &[f64]) -> Result<(), ValueReference>;
+    fn get_integers(&self, vrs: &[ValueReference], out: &mut [i32]) -> Result<(), Refused<i32>>;
+    fn set_integers(
+        &mut self,
+        vrs: &[ValueReference],
+        values: &[i32],
+    ) -> Result<(), ValueReference>;
+    fn get_booleans(&self, vrs: &[ValueReference], out: &mut [bool]) -> Result<(), Refused<bool>>;
+    fn set_booleans(
+        &mut self,
+        vrs: &[ValueReference],
+        values: &[bool],
+    ) -> Result<(), ValueReference>;
+    /// The value of `vr`, finite or not (`None`: not provided).
+    fn get_real(&self, vr: ValueReference) -> Option<f64> {
+        let mut v = [0.0];
+        match self.get_reals(&[vr], &mut v) {
+            Ok(()) => Some(v[0]),
+            Err((_, refused)) => refused,
+        }
+    }
+    fn set_real(&mut self, vr: ValueReference, value: f64) -> bool {
+        self.set_reals(&[vr], &[value]).is_ok()
+    }
+    fn get_integer(&self, vr: ValueReference) -> Option<i32> {
+        let mut v = [0];
+        self.get_integers(&[vr], &mut v).ok().map(|()| v[0])
+    }
+    fn set_integer(&mut self, vr: ValueReference, value: i32) -> bool {
+        self.set_integers(&[vr], &[value]).is_ok()
+    }
+    fn get_boolean(&self, vr: ValueReference) -> Option<bool> {
+        let mut v = [false];
+        self.get_booleans(&[vr], &mut v).ok().map(|()| v[0])
+    }
+    fn set_boolean(&mut self, vr: ValueReference, value: bool) -> bool {
+        self.set_booleans(&[vr], &[value]).is_ok()
+    }
     fn set_time(&mut self, t: f64);
     fn outputs_read(&mut self);
     fn exit_initialization(&mut self) -> Result<(), String>;
@@ -114,48 +155,121 @@ fn field<M: Model>(vr: ValueReference) -> Option<&'static Field<M>> {
     M::FIELDS.get(usize::try_from(vr).ok()?)
 }
 
+/// The getter of a field's access, if it has one of this type.
+type Getter<M, T> = fn(&Access<M>) -> Option<fn(&M) -> T>;
+/// The setter of a field's access, if it has one of this type.
+type Setter<M, T> = fn(&Access<M>) -> Option<fn(&mut M, T)>;
+
+/// `out[i]` = the value of `vrs[i]`, through the accessor `getter` finds in its field, up to
+/// the first that is missing or not `sane`.
+fn read_fields<M: Model, T: Copy>(
+    model: &M,
+    vrs: &[ValueReference],
+    out: &mut [T],
+    getter: Getter<M, T>,
+    sane: fn(T) -> bool,
+) -> Result<(), Refused<T>> {
+    for (o, &vr) in out.iter_mut().zip(vrs) {
+        let get = field::<M>(vr)
+            .and_then(|f| getter(&f.access))
+            .ok_or((vr, None))?;
+        let v = get(model);
+        if !sane(v) {
+            return Err((vr, Some(v)));
+        }
+        *o = v;
+    }
+    Ok(())
+}
+
+/// Sets `vrs[i]` to `values[i]` through the accessor `setter` finds, up to the first it does
+/// not find; then [`Model::inputs_changed`], once, if any was set.
+fn write_fields<M: Model, T: Copy>(
+    model: &mut M,
+    vrs: &[ValueReference],
+    values: &[T],
+    setter: Setter<M, T>,
+) -> Result<(), ValueReference> {
+    let mut result = Ok(());
+    let mut written = 0;
+    for (&v, &vr) in values.iter().zip(vrs) {
+        match field::<M>(vr).and_then(|f| setter(&f.access)) {
+            Some(set) => set(model, v),
+            None => {
+                result = Err(vr);
+                break;
+            }
+        }
+        written += 1;
+    }
+    if written > 0 {
+        model.inputs_changed();
+    }
+    result
+}
+
 impl<M: Model> DynModel for M {
-    fn get_real(&self, vr: ValueReference) -> Option<f64> {
-        match field::<M>(vr)?.access {
-            Access::Real(get, _) => Some(get(self)),
+    fn get_reals(&self, vrs: &[ValueReference], out: &mut [f64]) -> Result<(), Refused<f64>> {
+        read_fields(
+            self,
+            vrs,
+            out,
+            |a| match a {
+                Access::Real(get, _) => Some(*get),
+                _ => None,
+            },
+            f64::is_finite,
+        )
+    }
+    fn set_reals(&mut self, vrs: &[ValueReference], values: &[f64]) -> Result<(), ValueReference> {
+        write_fields(self, vrs, values, |a| match a {
+            Access::Real(_, set) => *set,
             _ => None,
-        }
+        })
     }
-    fn set_real(&mut self, vr: ValueReference, value: f64) -> bool {
-        let Some(Access::Real(_, Some(set))) = field::<M>(vr).map(|f| &f.access) else {
-            return false;
-        };
-        set(self, value);
-        self.inputs_changed();
-        true
+    fn get_integers(&self, vrs: &[ValueReference], out: &mut [i32]) -> Result<(), Refused<i32>> {
+        read_fields(
+            self,
+            vrs,
+            out,
+            |a| match a {
+                Access::Integer(get, _) => Some(*get),
+                _ => None,
+            },
+            |_| true,
+        )
     }
-    fn get_integer(&self, vr: ValueReference) -> Option<i32> {
-        match field::<M>(vr)?.access {
-            Access::Integer(get, _) => Some(get(self)),
+    fn set_integers(
+        &mut self,
+        vrs: &[ValueReference],
+        values: &[i32],
+    ) -> Result<(), ValueReference> {
+        write_fields(self, vrs, values, |a| match a {
+            Access::Integer(_, set) => *set,
             _ => None,
-        }
+        })
     }
-    fn set_integer(&mut self, vr: ValueReference, value: i32) -> bool {
-        let Some(Access::Integer(_, Some(set))) = field::<M>(vr).map(|f| &f.access) else {
-            return false;
-        };
-        set(self, value);
-        self.inputs_changed();
-        true
+    fn get_booleans(&self, vrs: &[ValueReference], out: &mut [bool]) -> Result<(), Refused<bool>> {
+        read_fields(
+            self,
+            vrs,
+            out,
+            |a| match a {
+                Access::Boolean(get, _) => Some(*get),
+                _ => None,
+            },
+            |_| true,
+        )
     }
-    fn get_boolean(&self, vr: ValueReference) -> Option<bool> {
-        match field::<M>(vr)?.access {
-            Access::Boolean(get, _) => Some(get(self)),
+    fn set_booleans(
+        &mut self,
+        vrs: &[ValueReference],
+        values: &[bool],
+    ) -> Result<(), ValueReference> {
+        write_fields(self, vrs, values, |a| match a {
+            Access::Boolean(_, set) => *set,
             _ => None,
-        }
-    }
-    fn set_boolean(&mut self, vr: ValueReference, value: bool) -> bool {
-        let Some(Access::Boolean(_, Some(set))) = field::<M>(vr).map(|f| &f.access) else {
-            return false;
-        };
-        set(self, value);
-        self.inputs_changed();
-        true
+        })
     }
     fn set_time(&mut self, t: f64) {
         Model::set_time(self, t)

@@ -12,11 +12,11 @@ use std::collections::VecDeque;
 use serde::{Deserialize, Serialize};
 
 use super::models::{by_identifier, HELIX, PLANT};
-use super::session::Session;
+use super::session::{Checked, Session};
 use super::trace::{OutputSlot, APPLIED, COMMANDS, REFERENCE, REPORTING_OUTPUTS, STATES};
-use super::variable::{Causality, ValueReference, VarType};
+use super::variable::{Causality, VarType};
 use crate::core::controller::ControlOutput;
-use crate::core::scenario::{sane_command, Outcome, Run, Scenario, Summary, Trace};
+use crate::core::scenario::{sane_command, Outcome, Scenario, Summary, SummaryBuilder, Trace};
 use crate::core::types::{Command, QuadState, ReferenceSample};
 use nalgebra::Vector3;
 
@@ -135,21 +135,23 @@ fn set_params(s: &mut Session, params: &BTreeMap<String, ParamValue>) -> Result<
     Ok(())
 }
 
-/// Value references of `names` in `s`.
-fn vrs(s: &Session, names: &[&str]) -> Result<Vec<ValueReference>, String> {
-    names
+/// The Real variables `names` of `s`, checked once for the loop.
+fn reals(s: &Session, names: &[&str]) -> Result<Checked<f64>, String> {
+    let vrs = names
         .iter()
-        .map(|n| s.find(n).map(|v| v.vr).map_err(|e| e.message))
-        .collect()
+        .map(|n| s.find(n).map(|v| v.vr))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| e.message)?;
+    s.checked(&vrs).map_err(|e| e.message)
 }
 
 /// The controller's outputs, read each sample into a [`ControlOutput`]: the Real ones and the
 /// Boolean ones each in one `get`, stored through slots resolved from their names once.
 struct Outputs {
-    real_vrs: Vec<ValueReference>,
+    real_vrs: Checked<f64>,
     real_slots: Vec<OutputSlot>,
     reals: Vec<f64>,
-    bool_vrs: Vec<ValueReference>,
+    bool_vrs: Checked<bool>,
     bool_slots: Vec<OutputSlot>,
     bools: Vec<bool>,
 }
@@ -179,21 +181,22 @@ impl Outputs {
                 bool_slots.push(slot);
             }
         }
+        let err = |e: super::session::SessionError| e.message;
         Ok(Outputs {
             reals: vec![0.0; real_vrs.len()],
             bools: vec![false; bool_vrs.len()],
-            real_vrs,
+            real_vrs: s.checked(&real_vrs).map_err(err)?,
             real_slots,
-            bool_vrs,
+            bool_vrs: s.checked(&bool_vrs).map_err(err)?,
             bool_slots,
         })
     }
 
     /// The controller's output as the core type.
     fn read(&mut self, s: &mut Session) -> Result<ControlOutput, String> {
-        s.get(&self.real_vrs, &mut self.reals)
+        s.get_checked(&self.real_vrs, &mut self.reals)
             .map_err(|e| e.message)?;
-        s.get(&self.bool_vrs, &mut self.bools)
+        s.get_checked(&self.bool_vrs, &mut self.bools)
             .map_err(|e| e.message)?;
         let mut o = ControlOutput::default();
         for (slot, &v) in self.real_slots.iter().zip(&self.reals) {
@@ -207,10 +210,10 @@ impl Outputs {
 }
 
 /// Reads `N` Real values (no allocation: the loop reads every sample).
-fn read_array<const N: usize>(s: &mut Session, vrs: &[ValueReference]) -> Result<[f64; N], String> {
+fn read_array<const N: usize>(s: &mut Session, vrs: &Checked<f64>) -> Result<[f64; N], String> {
     debug_assert_eq!(vrs.len(), N);
     let mut out = [0.0; N];
-    s.get(vrs, &mut out).map_err(|e| e.message)?;
+    s.get_checked(vrs, &mut out).map_err(|e| e.message)?;
     Ok(out)
 }
 
@@ -229,8 +232,9 @@ fn reference_sample(r: &[f64]) -> ReferenceSample {
 }
 
 /// The declared start values of `vrs` (the inputs a master copies to its connectors).
-fn start_values(s: &Session, vrs: &[ValueReference]) -> Vec<f64> {
-    vrs.iter()
+fn start_values(s: &Session, vrs: &Checked<f64>) -> Vec<f64> {
+    vrs.vrs()
+        .iter()
         .map(|&vr| match s.entry().variables()[vr as usize].start {
             Some(super::variable::Value::Real(x)) => x,
             _ => 0.0,
@@ -256,9 +260,22 @@ impl<const N: usize> Delay<N> {
     }
 }
 
-/// Runs one case. The parameters that name a thrust limit of the plant (`U1_min` ...) are not
-/// copied to the controller: give both, as the scenarios do.
+/// Runs one case and keeps its trace. The parameters that name a thrust limit of the plant
+/// (`U1_min` ...) are not copied to the controller: give both, as the scenarios do.
 pub fn run_case(spec: &CaseSpec) -> Result<CaseResult, String> {
+    let mut trace = Trace::default();
+    let summary = run(spec, Some(&mut trace))?;
+    Ok(CaseResult { summary, trace })
+}
+
+/// Runs one case for its summary alone (`qf_run_case`, the campaigns): no trace is kept, the
+/// summary is [`run_case`]'s.
+pub fn summarize_case(spec: &CaseSpec) -> Result<Summary, String> {
+    run(spec, None)
+}
+
+/// Runs one case, recording its samples in `trace` if given.
+fn run(spec: &CaseSpec, mut trace: Option<&mut Trace>) -> Result<Summary, String> {
     let entry = by_identifier(&spec.controller)
         .filter(|e| !std::ptr::eq(*e, &PLANT) && !std::ptr::eq(*e, &HELIX))
         .ok_or_else(|| format!("unknown controller '{}'", spec.controller))?;
@@ -289,11 +306,12 @@ pub fn run_case(spec: &CaseSpec) -> Result<CaseResult, String> {
         s.enter_initialization().map_err(|e| e.message)?;
         s.exit_initialization().map_err(|e| e.message)?;
     }
-    let (vr_ref, vr_state) = (vrs(&reference, &REFERENCE)?, vrs(&plant, &STATES)?);
-    let vr_ctl_in = vrs(&ctl, &[&STATES[..], &REFERENCE[..]].concat())?;
-    let vr_ctl_cmd = vrs(&ctl, &COMMANDS)?;
-    let vr_plant_in = vrs(&plant, &COMMANDS)?;
-    let vr_applied = vrs(&plant, &APPLIED)?;
+    let (vr_ref, vr_state) = (reals(&reference, &REFERENCE)?, reals(&plant, &STATES)?);
+    let vr_ctl_in = reals(&ctl, &[&STATES[..], &REFERENCE[..]].concat())?;
+    let vr_ctl_cmd = reals(&ctl, &COMMANDS)?;
+    let vr_plant_in = reals(&plant, &COMMANDS)?;
+    let (vr_applied, vr_disturbance) =
+        (reals(&plant, &APPLIED[..4])?, reals(&plant, &APPLIED[4..])?);
     let mut outs = Outputs::of(&ctl)?;
 
     // The connectors before the first exchange.
@@ -301,7 +319,7 @@ pub fn run_case(spec: &CaseSpec) -> Result<CaseResult, String> {
     let r0: [f64; 12] = read_array(&mut reference, &vr_ref)?;
     let (x_conn, r_conn, u_conn): ([f64; 12], [f64; 12], [f64; 4]) = match spec.connectors {
         Connectors::Propagated => {
-            ctl.set(&vr_ctl_in, &controller_inputs(&x0, &r0))
+            ctl.set_checked(&vr_ctl_in, &controller_inputs(&x0, &r0))
                 .map_err(|e| e.message)?;
             (x0, r0, read_array(&mut ctl, &vr_ctl_cmd)?)
         }
@@ -317,27 +335,36 @@ pub fn run_case(spec: &CaseSpec) -> Result<CaseResult, String> {
         Connectors::Zero => ([0.0; 12], [0.0; 12], [0.0; 4]),
     };
     if spec.connectors != Connectors::Propagated {
-        ctl.set(&vr_ctl_in, &controller_inputs(&x_conn, &r_conn))
+        ctl.set_checked(&vr_ctl_in, &controller_inputs(&x_conn, &r_conn))
             .map_err(|e| e.message)?;
-        plant.set(&vr_plant_in, &u_conn).map_err(|e| e.message)?;
+        plant
+            .set_checked(&vr_plant_in, &u_conn)
+            .map_err(|e| e.message)?;
     }
     let mut measured = Delay::new(spec.measurement_delay, x_conn);
     let mut commanded = Delay::new(spec.command_delay, u_conn);
 
     let h = spec.step;
     let n = steps as usize;
-    let mut tr = Trace::with_capacity(n);
+    if let Some(tr) = trace.as_deref_mut() {
+        *tr = Trace::with_capacity(n);
+    }
+    let mut summary = SummaryBuilder::new(h, spec.metrics_until);
     let mut outcome = Outcome::Completed;
     let mut t = 0.0;
     for _ in 0..n {
         let r: [f64; 12] = read_array(&mut reference, &vr_ref)?;
         let x: [f64; 12] = read_array(&mut plant, &vr_state)?;
-        // The disturbance at t_k (the plant outputs it at its current time).
-        let [d]: [f64; 1] = read_array(&mut plant, &vr_applied[4..])?;
+        // The disturbance at t_k (the plant outputs it at its current time), for the trace
+        // (reading the plant's outputs changes nothing in it).
+        let d = match trace {
+            Some(_) => read_array::<1>(&mut plant, &vr_disturbance)?[0],
+            None => 0.0,
+        };
         let (u, out): ([f64; 4], ControlOutput) = match spec.order {
             MasterOrder::GaussSeidel => {
                 let xm = measured.push(x);
-                ctl.set(&vr_ctl_in, &controller_inputs(&xm, &r))
+                ctl.set_checked(&vr_ctl_in, &controller_inputs(&xm, &r))
                     .map_err(|e| e.message)?;
                 (read_array(&mut ctl, &vr_ctl_cmd)?, outs.read(&mut ctl)?)
             }
@@ -345,7 +372,7 @@ pub fn run_case(spec: &CaseSpec) -> Result<CaseResult, String> {
                 let u = read_array(&mut ctl, &vr_ctl_cmd)?;
                 let out = outs.read(&mut ctl)?;
                 let xm = measured.push(x);
-                ctl.set(&vr_ctl_in, &controller_inputs(&xm, &r))
+                ctl.set_checked(&vr_ctl_in, &controller_inputs(&xm, &r))
                     .map_err(|e| e.message)?;
                 (u, out)
             }
@@ -356,7 +383,7 @@ pub fn run_case(spec: &CaseSpec) -> Result<CaseResult, String> {
             break;
         }
         plant
-            .set(&vr_plant_in, &applied_cmd)
+            .set_checked(&vr_plant_in, &applied_cmd)
             .map_err(|e| e.message)?;
         // The plant first: a failed plant step ends the run before the sample is recorded,
         // a failed controller step after it (as the native loop does).
@@ -367,13 +394,17 @@ pub fn run_case(spec: &CaseSpec) -> Result<CaseResult, String> {
             };
             break;
         }
-        let a: [f64; 4] = read_array(&mut plant, &vr_applied[..4])?;
-        tr.t.push(t);
-        tr.state.push(QuadState::from_array(&x));
-        tr.reference.push(reference_sample(&r));
-        tr.output.push(out);
-        tr.applied.push(Command::from_array(a));
-        tr.disturbance.push(d);
+        let (state, r) = (QuadState::from_array(&x), reference_sample(&r));
+        summary.push(t, &state, &r, &out);
+        if let Some(tr) = trace.as_deref_mut() {
+            let a: [f64; 4] = read_array(&mut plant, &vr_applied)?;
+            tr.t.push(t);
+            tr.state.push(state);
+            tr.reference.push(r);
+            tr.output.push(out);
+            tr.applied.push(Command::from_array(a));
+            tr.disturbance.push(d);
+        }
         if let Some(e) = [&mut ctl, &mut reference]
             .into_iter()
             .find_map(|s| s.do_step(t, h).err())
@@ -386,8 +417,13 @@ pub fn run_case(spec: &CaseSpec) -> Result<CaseResult, String> {
         }
         t += h;
     }
+    Ok(summary.finish(&summary_scenario(spec), &outcome))
+}
+
+/// The scenario a case's summary reports against (its step, duration and thrust limits).
+fn summary_scenario(spec: &CaseSpec) -> Scenario {
     let mut scn = Scenario {
-        control_step: h,
+        control_step: spec.step,
         duration: spec.duration,
         ..Scenario::comparison()
     };
@@ -395,11 +431,7 @@ pub fn run_case(spec: &CaseSpec) -> Result<CaseResult, String> {
         param_or(&spec.plant, "U1_min", scn.plant.saturation.u1[0]),
         param_or(&spec.plant, "U1_max", scn.plant.saturation.u1[1]),
     ];
-    let run = Run { trace: tr, outcome };
-    Ok(CaseResult {
-        summary: run.summary(&scn, spec.metrics_until),
-        trace: run.trace,
-    })
+    scn
 }
 
 fn param_or(p: &BTreeMap<String, ParamValue>, name: &str, default: f64) -> f64 {
@@ -412,7 +444,7 @@ fn param_or(p: &BTreeMap<String, ParamValue>, name: &str, default: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::scenario::run_default;
+    use crate::core::scenario::{run_default, Run};
     use crate::core::ControllerKind;
 
     /// The direct Gauss–Seidel master through the `_paper` (direct feedthrough) sessions
@@ -483,7 +515,18 @@ mod tests {
                     connectors,
                     ..CaseSpec::default()
                 };
-                run_case(&spec).unwrap()
+                let traced = run_case(&spec).unwrap();
+                // qf_run_case's path keeps no trace: the same summary, and the trace's
+                let recorded = Run {
+                    trace: traced.trace.clone(),
+                    outcome: traced.summary.outcome.clone(),
+                };
+                assert_eq!(summarize_case(&spec).unwrap(), traced.summary);
+                assert_eq!(
+                    recorded.summary(&summary_scenario(&spec), spec.metrics_until),
+                    traced.summary
+                );
+                traced
             };
             let gs = run(MasterOrder::GaussSeidel, Connectors::Propagated);
             let jacobi = run(MasterOrder::Jacobi, Connectors::Propagated);

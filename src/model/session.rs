@@ -5,7 +5,9 @@
 
 use std::fmt;
 
-use super::adapter::{DynModel, ModelEntry, StepFailure, Warnings};
+use std::marker::PhantomData;
+
+use super::adapter::{DynModel, ModelEntry, Refused, StepFailure, Warnings};
 use super::variable::{Causality, ValueReference, VarType, Variability, Variable};
 
 /// Where an instance is in its life. Codes are explicit: they are stored in serialized states.
@@ -116,26 +118,28 @@ pub(crate) fn err<T>(kind: ErrorKind, message: impl Into<String>) -> Result<T> {
     })
 }
 
+/// A model's answer to a slice get ([`DynModel`]).
+pub type Read<T> = std::result::Result<(), Refused<T>>;
+/// A model's answer to a slice set: `Err` names the first value reference it does not accept.
+pub type Write = std::result::Result<(), ValueReference>;
+
 /// The three base types the sessions exchange, with their table accessors and checks.
 pub trait Scalar: Copy + fmt::Display {
     const TYPE: VarType;
-    fn read(model: &dyn DynModel, vr: ValueReference) -> Option<Self>;
-    fn write(model: &mut dyn DynModel, vr: ValueReference, value: Self) -> bool;
+    /// The model's values of `vrs` (see [`DynModel`]).
+    fn read(model: &dyn DynModel, vrs: &[ValueReference], out: &mut [Self]) -> Read<Self>;
+    fn write(model: &mut dyn DynModel, vrs: &[ValueReference], values: &[Self]) -> Write;
     /// Whether `value` may be stored in `var`.
     fn check(var: &Variable, value: Self) -> std::result::Result<(), String>;
-    /// Whether a value read from the model may be returned.
-    fn sane(self) -> bool {
-        true
-    }
 }
 
 impl Scalar for f64 {
     const TYPE: VarType = VarType::Real;
-    fn read(model: &dyn DynModel, vr: ValueReference) -> Option<f64> {
-        model.get_real(vr)
+    fn read(model: &dyn DynModel, vrs: &[ValueReference], out: &mut [f64]) -> Read<f64> {
+        model.get_reals(vrs, out)
     }
-    fn write(model: &mut dyn DynModel, vr: ValueReference, value: f64) -> bool {
-        model.set_real(vr, value)
+    fn write(model: &mut dyn DynModel, vrs: &[ValueReference], values: &[f64]) -> Write {
+        model.set_reals(vrs, values)
     }
     fn check(_: &Variable, value: f64) -> std::result::Result<(), String> {
         if value.is_finite() {
@@ -144,18 +148,15 @@ impl Scalar for f64 {
             Err(format!("value {value} is not finite"))
         }
     }
-    fn sane(self) -> bool {
-        self.is_finite()
-    }
 }
 
 impl Scalar for i32 {
     const TYPE: VarType = VarType::Integer;
-    fn read(model: &dyn DynModel, vr: ValueReference) -> Option<i32> {
-        model.get_integer(vr)
+    fn read(model: &dyn DynModel, vrs: &[ValueReference], out: &mut [i32]) -> Read<i32> {
+        model.get_integers(vrs, out)
     }
-    fn write(model: &mut dyn DynModel, vr: ValueReference, value: i32) -> bool {
-        model.set_integer(vr, value)
+    fn write(model: &mut dyn DynModel, vrs: &[ValueReference], values: &[i32]) -> Write {
+        model.set_integers(vrs, values)
     }
     fn check(var: &Variable, value: i32) -> std::result::Result<(), String> {
         match var.range {
@@ -177,14 +178,55 @@ impl Scalar for i32 {
 
 impl Scalar for bool {
     const TYPE: VarType = VarType::Boolean;
-    fn read(model: &dyn DynModel, vr: ValueReference) -> Option<bool> {
-        model.get_boolean(vr)
+    fn read(model: &dyn DynModel, vrs: &[ValueReference], out: &mut [bool]) -> Read<bool> {
+        model.get_booleans(vrs, out)
     }
-    fn write(model: &mut dyn DynModel, vr: ValueReference, value: bool) -> bool {
-        model.set_boolean(vr, value)
+    fn write(model: &mut dyn DynModel, vrs: &[ValueReference], values: &[bool]) -> Write {
+        model.set_booleans(vrs, values)
     }
     fn check(_: &Variable, _: bool) -> std::result::Result<(), String> {
         Ok(())
+    }
+}
+
+/// The variable of value reference `vr` in `entry`, checked to be of type `T`.
+fn variable_of<T: Scalar>(
+    entry: &'static ModelEntry,
+    vr: ValueReference,
+) -> Result<&'static Variable> {
+    entry.lookup(vr, T::TYPE).map_err(|m| SessionError {
+        kind: if (vr as usize) < entry.variables().len() {
+            ErrorKind::WrongType
+        } else {
+            ErrorKind::UnknownVariable
+        },
+        message: m,
+    })
+}
+
+/// Value references of one model checked once (each exists and is of type `T`), for a master
+/// that exchanges the same ones every sample: [`Session::get_checked`] and
+/// [`Session::set_checked`] skip the table lookups of every call; the phase, whether each may
+/// be set, and the values are still checked at every call.
+#[derive(Clone)]
+pub struct Checked<T> {
+    entry: &'static ModelEntry,
+    vrs: Vec<ValueReference>,
+    vars: Vec<&'static Variable>,
+    /// Whether one of them is an output (reading it tells the model, see [`Session::get`]).
+    outputs: bool,
+    _type: PhantomData<T>,
+}
+
+impl<T> Checked<T> {
+    pub fn vrs(&self) -> &[ValueReference] {
+        &self.vrs
+    }
+    pub fn len(&self) -> usize {
+        self.vrs.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.vrs.is_empty()
     }
 }
 
@@ -351,15 +393,37 @@ impl Session {
 
     /// The variable of value reference `vr`, checked to be of type `T`.
     fn variable<T: Scalar>(&self, vr: ValueReference) -> Result<&'static Variable> {
-        let entry = self.state.entry;
-        entry.lookup(vr, T::TYPE).map_err(|m| SessionError {
-            kind: if (vr as usize) < entry.variables().len() {
-                ErrorKind::WrongType
-            } else {
-                ErrorKind::UnknownVariable
-            },
-            message: m,
+        variable_of::<T>(self.state.entry, vr)
+    }
+
+    /// `vrs`, checked once to exist and be of type `T`, for [`Session::get_checked`] and
+    /// [`Session::set_checked`].
+    pub fn checked<T: Scalar>(&self, vrs: &[ValueReference]) -> Result<Checked<T>> {
+        let vars = vrs
+            .iter()
+            .map(|&vr| self.variable::<T>(vr))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Checked {
+            entry: self.state.entry,
+            vrs: vrs.to_vec(),
+            outputs: vars.iter().any(|v| v.causality == Causality::Output),
+            vars,
+            _type: PhantomData,
         })
+    }
+
+    fn expect_own<T>(&self, c: &Checked<T>) -> Result<()> {
+        if std::ptr::eq(c.entry, self.state.entry) {
+            Ok(())
+        } else {
+            err(
+                ErrorKind::UnknownVariable,
+                format!(
+                    "value references checked for {}, used on {}",
+                    c.entry.identifier, self.state.entry.identifier
+                ),
+            )
+        }
     }
 
     /// The variable named `name`.
@@ -382,35 +446,69 @@ impl Session {
         for &vr in vrs {
             outputs |= self.variable::<T>(vr)?.causality == Causality::Output;
         }
-        for (o, &vr) in out.iter_mut().zip(vrs) {
-            let Some(v) = T::read(self.state.model.as_ref(), vr) else {
-                return err(
-                    ErrorKind::ModelError,
-                    format!(
-                        "the {} adapter does not provide vr {vr}",
-                        self.state.entry.identifier
-                    ),
-                );
-            };
-            if !v.sane() {
-                let var = self.variable::<T>(vr)?;
-                return err(
-                    ErrorKind::NonFiniteOutput,
-                    format!("{} is {v}: no value was returned", var.label()),
-                );
+        self.read(vrs, outputs, out)
+    }
+
+    /// [`Session::get`] of value references checked once.
+    pub fn get_checked<T: Scalar>(&mut self, c: &Checked<T>, out: &mut [T]) -> Result<()> {
+        self.expect_not_fatal()?;
+        self.expect_own(c)?;
+        self.read(&c.vrs, c.outputs, out)
+    }
+
+    /// Reads checked `vrs`; a value that is not sane is not written.
+    fn read<T: Scalar>(
+        &mut self,
+        vrs: &[ValueReference],
+        outputs: bool,
+        out: &mut [T],
+    ) -> Result<()> {
+        match T::read(self.state.model.as_ref(), vrs, out) {
+            Err((vr, None)) => err(
+                ErrorKind::ModelError,
+                format!(
+                    "the {} adapter does not provide vr {vr}",
+                    self.state.entry.identifier
+                ),
+            ),
+            Err((vr, Some(v))) => err(
+                ErrorKind::NonFiniteOutput,
+                format!(
+                    "{} is {v}: no value was returned",
+                    self.variable::<T>(vr)?.label()
+                ),
+            ),
+            Ok(()) => {
+                if outputs {
+                    self.state.model.outputs_read();
+                }
+                Ok(())
             }
-            *o = v;
         }
-        if outputs {
-            self.state.model.outputs_read();
-        }
-        Ok(())
     }
 
     /// Sets every `(vrs[i], values[i])` or none: all are checked (type, settable in this
     /// phase, value) before any is written, and a tunable parameter the model then refuses
     /// rolls the whole set back.
     pub fn set<T: Scalar>(&mut self, vrs: &[ValueReference], values: &[T]) -> Result<()> {
+        let entry = self.state.entry;
+        self.write(vrs, values, |i| variable_of::<T>(entry, vrs[i]))
+    }
+
+    /// [`Session::set`] of value references checked once (the phase and the values are
+    /// checked at every call).
+    pub fn set_checked<T: Scalar>(&mut self, c: &Checked<T>, values: &[T]) -> Result<()> {
+        self.expect_own(c)?;
+        self.write(&c.vrs, values, |i| Ok(c.vars[i]))
+    }
+
+    /// [`Session::set`], with `var(i)` the variable of `vrs[i]`.
+    fn write<T: Scalar>(
+        &mut self,
+        vrs: &[ValueReference],
+        values: &[T],
+        var: impl Fn(usize) -> Result<&'static Variable>,
+    ) -> Result<()> {
         self.expect(
             &[
                 Phase::Instantiated,
@@ -421,8 +519,8 @@ impl Session {
         )?;
         let initialized = self.state.phase.initialized();
         let mut tunable = false;
-        for (&vr, &v) in vrs.iter().zip(values) {
-            let var = self.variable::<T>(vr)?;
+        for (i, &v) in values.iter().enumerate().take(vrs.len()) {
+            let var = var(i)?;
             var.settable(initialized).map_err(|m| SessionError {
                 kind: ErrorKind::NotSettable,
                 message: m,
@@ -435,19 +533,15 @@ impl Session {
                 var.causality == Causality::Parameter && var.variability == Variability::Tunable;
         }
         let rollback = (initialized && tunable).then(|| self.state.model.clone_box());
-        let mut result = Ok(());
-        for (&vr, &v) in vrs.iter().zip(values) {
-            if !T::write(self.state.model.as_mut(), vr, v) {
-                result = err(
-                    ErrorKind::ModelError,
-                    format!(
-                        "the {} adapter does not accept vr {vr}",
-                        self.state.entry.identifier
-                    ),
-                );
-                break;
-            }
-        }
+        let mut result = T::write(self.state.model.as_mut(), vrs, values).or_else(|vr| {
+            err(
+                ErrorKind::ModelError,
+                format!(
+                    "the {} adapter does not accept vr {vr}",
+                    self.state.entry.identifier
+                ),
+            )
+        });
         if result.is_ok() && rollback.is_some() {
             if let Err(m) = self.state.model.update_parameters() {
                 let id = self.state.entry.identifier;

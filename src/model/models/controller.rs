@@ -146,30 +146,39 @@ impl<C: TunedController, V: Variant<C>> ControllerFmu<C, V> {
         if let Some(smp) = self.cache.borrow().as_ref() {
             return Some(smp.clone());
         }
-        let (x, r) = self.inputs();
-        let smp = match &self.ctrl {
-            Some(c) => c.evaluate(self.time, &x, &r),
-            None => C::build(&self.params).ok()?.evaluate(self.time, &x, &r),
-        };
+        let smp = self.evaluate()?;
         *self.cache.borrow_mut() = Some(smp.clone());
         Some(smp)
     }
 
-    /// The outputs for the current inputs (0 before initialization with invalid parameters).
-    fn evaluated(&self) -> ControlOutput {
-        if let Some(smp) = self.cache.borrow().as_ref() {
-            return *C::output_of(smp);
-        }
-        self.sample()
-            .map_or(ControlOutput::default(), |smp| *C::output_of(&smp))
+    /// The sample of the current inputs, evaluated (not cached).
+    fn evaluate(&self) -> Option<C::Sample> {
+        let (x, r) = self.inputs();
+        Some(match &self.ctrl {
+            Some(c) => c.evaluate(self.time, &x, &r),
+            None => C::build(&self.params).ok()?.evaluate(self.time, &x, &r),
+        })
     }
 
-    /// The outputs the host reads: the held ones (sampled variant, once initialized) or those
-    /// of the current inputs (direct variant, and both before initialization).
-    pub(super) fn out(&self) -> ControlOutput {
-        match self.held {
-            Some(o) if !V::DIRECT => o,
-            _ => self.evaluated(),
+    /// `f` of the outputs for the current inputs (0 before initialization with invalid
+    /// parameters).
+    fn with_evaluated<R>(&self, f: impl FnOnce(&ControlOutput) -> R) -> R {
+        if let Some(smp) = self.cache.borrow().as_ref() {
+            return f(C::output_of(smp));
+        }
+        match self.sample() {
+            Some(smp) => f(C::output_of(&smp)),
+            None => f(&ControlOutput::default()),
+        }
+    }
+
+    /// `f` of the outputs the host reads: the held ones (sampled variant, once initialized) or
+    /// those of the current inputs (direct variant, and both before initialization). Each
+    /// output variable reads one field through it (no copy of the whole output).
+    pub(super) fn with_out<R>(&self, f: impl FnOnce(&ControlOutput) -> R) -> R {
+        match &self.held {
+            Some(o) if !V::DIRECT => f(o),
+            _ => self.with_evaluated(f),
         }
     }
 
@@ -205,7 +214,7 @@ impl<C: TunedController, V: Variant<C>> ControllerFmu<C, V> {
         let ctrl = self.validated()?;
         self.ctrl = Some(ctrl);
         self.invalidate();
-        self.held = (!V::DIRECT).then(|| self.evaluated());
+        self.held = (!V::DIRECT).then(|| self.with_evaluated(|o| *o));
         Ok(())
     }
 
@@ -222,9 +231,13 @@ impl<C: TunedController, V: Variant<C>> ControllerFmu<C, V> {
                 let (xs, rs) = Self::as_inputs(&x, &r);
                 ctrl.evaluate(self.time, &xs, &rs)
             }
-            _ => self
-                .sample()
-                .ok_or_else(|| fail("controller not initialized".into()))?,
+            // the cached sample is dropped right after the commit: taken, not cloned
+            _ => match self.cache.get_mut().take() {
+                Some(smp) => smp,
+                None => self
+                    .evaluate()
+                    .ok_or_else(|| fail("controller not initialized".into()))?,
+            },
         };
         let o = C::output_of(&smp);
         sane_command(&o.command).map_err(fail)?;
@@ -344,7 +357,7 @@ pub(super) const fn output_deps(direct: bool) -> Deps {
 /// A Real output of the shared [`ControlOutput`].
 macro_rules! out {
     ($name:literal, $unit:literal, $desc:literal, $($path:tt)+) => {
-        Cf::<C, V>::real_output($name, $unit, $desc, |m| m.out().$($path)+)
+        Cf::<C, V>::real_output($name, $unit, $desc, |m| m.with_out(|o| o.$($path)+))
             .depends($crate::model::models::controller::output_deps(V::DIRECT))
             .initially_depends_on_all()
     };
@@ -353,7 +366,7 @@ macro_rules! out {
 /// A Boolean output of the shared [`ControlOutput`].
 macro_rules! flag {
     ($name:literal, $desc:literal, $($path:tt)+) => {
-        Cf::<C, V>::bool_output($name, $desc, |m| m.out().$($path)+)
+        Cf::<C, V>::bool_output($name, $desc, |m| m.with_out(|o| o.$($path)+))
             .depends($crate::model::models::controller::output_deps(V::DIRECT))
             .initially_depends_on_all()
     };
