@@ -313,6 +313,27 @@ mod tests {
         }
     }
 
+    /// A case's bits do not depend on the cases beside it: next to a vehicle spinning at
+    /// 300 rad/s (its angles move 0.3 rad a step, beyond the anchor's reach, so its stages
+    /// take libm's sines and cosines), a case is what it is alone.
+    #[test]
+    fn a_case_does_not_depend_on_its_neighbours() {
+        let (duration, h) = (0.5, 1e-3);
+        let scn = Scenario {
+            duration,
+            ..Scenario::comparison()
+        };
+        let calm = BatchCase::of(&scn, PpasmcParams::PAPER);
+        let mut wild = calm;
+        wild.initial.rate = nalgebra::Vector3::new(300.0, -300.0, 300.0);
+        let alone = run_batch(&[calm], duration, h).remove(0).unwrap();
+        let mut beside = run_batch(&[wild, calm, wild, wild], duration, h);
+        assert!(beside[0].is_ok(), "the spinning neighbour runs");
+        let beside = beside.remove(1).unwrap();
+        assert_eq!(alone.trace.state, beside.trace.state);
+        assert_eq!(alone.trace.output, beside.trace.output);
+    }
+
     #[test]
     fn a_bad_case_fails_alone() {
         let scn = Scenario {

@@ -401,15 +401,25 @@ impl<const N: usize> AttitudeAnchor<N> {
             cos: att.map(|a| a.map(f64::cos)),
         }
     }
-    /// `(sin x, cos x)` of angle `j` at a stage.
+    /// `(sin, cos)` of the three angles `x` at a stage, chosen lane by lane as the single
+    /// plant chooses ([`rhs_rows`]): from the step's anchor where all three angles of that
+    /// lane are near it, by libm otherwise. A case's bits never depend on the other lanes.
     #[inline(always)]
-    fn sin_cos(&self, j: usize, x: V<N>) -> (V<N>, V<N>) {
-        let d = x - self.att[j];
-        if d.abs().le(V::splat(fastmath::NEAR)).all() {
-            fastmath::sin_cos_near(self.sin[j], self.cos[j], d)
-        } else {
-            (x.map(f64::sin), x.map(f64::cos))
+    fn sin_cos(&self, x: [V<N>; 3]) -> ([V<N>; 3], [V<N>; 3]) {
+        let d: [V<N>; 3] = std::array::from_fn(|j| x[j] - self.att[j]);
+        let lim = V::splat(fastmath::NEAR);
+        let near = d[0].abs().le(lim) & d[1].abs().le(lim) & d[2].abs().le(lim);
+        let anchored: [(V<N>, V<N>); 3] =
+            std::array::from_fn(|j| fastmath::sin_cos_near(self.sin[j], self.cos[j], d[j]));
+        if near.all() {
+            return (anchored.map(|a| a.0), anchored.map(|a| a.1));
         }
+        let pick =
+            |j: usize, anchored: V<N>, f: fn(f64) -> f64| V::select(near, anchored, x[j].map(f));
+        (
+            std::array::from_fn(|j| pick(j, anchored[j].0, f64::sin)),
+            std::array::from_fn(|j| pick(j, anchored[j].1, f64::cos)),
+        )
     }
 }
 
@@ -708,9 +718,7 @@ fn rhs_lanes<const N: usize>(
     d: V<N>,
     s: &Lanes12<N>,
 ) -> Lanes12<N> {
-    let (sf, cf) = anchor.sin_cos(0, s.att[0]);
-    let (st, ct) = anchor.sin_cos(1, s.att[1]);
-    let (sp, cp) = anchor.sin_cos(2, s.att[2]);
+    let ([sf, st, sp], [cf, ct, cp]) = anchor.sin_cos(s.att);
     let [dphi, dth, dpsi] = s.rate;
     let a = p.thrust_accel;
     Lanes12 {
