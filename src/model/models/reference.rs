@@ -1,6 +1,8 @@
 //! `HelixReference`: the section-4 trajectory and its first two derivatives, as outputs at
 //! the current communication point (no inputs).
 
+use std::cell::RefCell;
+
 use crate::core::reference::Helix;
 use crate::core::ReferenceSample;
 use crate::model::adapter::{DefaultExperiment, Model, StepFailure, Warnings};
@@ -14,11 +16,20 @@ pub struct HelixFmu {
     params: Helix,
     /// Current communication point, s.
     time: f64,
+    /// The sample at `time` for `params`, computed once for the twelve outputs (dropped when
+    /// the time or a parameter changes; not part of the saved state).
+    #[serde(skip)]
+    sample: RefCell<Option<ReferenceSample>>,
 }
 
 impl HelixFmu {
     fn at(&self) -> ReferenceSample {
-        self.params.at(self.time)
+        if let Some(s) = *self.sample.borrow() {
+            return s;
+        }
+        let s = self.params.at(self.time);
+        *self.sample.borrow_mut() = Some(s);
+        s
     }
 }
 
@@ -108,11 +119,17 @@ impl Model for HelixFmu {
         Self {
             params: Helix::DEFAULT,
             time: 0.0,
+            sample: RefCell::new(None),
         }
     }
 
     fn set_time(&mut self, t: f64) {
         self.time = t;
+        *self.sample.get_mut() = None;
+    }
+
+    fn inputs_changed(&mut self) {
+        *self.sample.get_mut() = None;
     }
 
     fn exit_initialization(&mut self) -> Result<(), String> {
