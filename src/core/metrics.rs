@@ -5,11 +5,23 @@ use serde::{Deserialize, Serialize};
 /// The running sums of eqs. (37)–(38) over the samples of one error, in sample order (the
 /// slice functions below and a run's summary, sample by sample, share them: the same figures
 /// to the bit).
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy)]
 pub struct ErrorSums {
     squares: f64,
     abs: f64,
     n: usize,
+}
+
+impl Default for ErrorSums {
+    /// No samples. The sums start at −0.0, as `Iterator::sum` of `f64` does, so that an empty
+    /// window's IAE is the −0.0 it always was.
+    fn default() -> Self {
+        Self {
+            squares: -0.0,
+            abs: -0.0,
+            n: 0,
+        }
+    }
 }
 
 impl ErrorSums {
@@ -175,6 +187,12 @@ mod tests {
         assert_eq!(rmse(&[3.0, -4.0]), (12.5f64).sqrt());
         assert_eq!(iae(&[1.0, -2.0, 3.0], 0.5), 3.0);
         assert_eq!(rmse(&[]), 0.0);
+        // the empty sum of `Iterator::sum`, to the bit
+        let empty: [f64; 0] = [];
+        assert_eq!(
+            iae(&empty, 0.5).to_bits(),
+            (empty.iter().sum::<f64>() * 0.5).to_bits()
+        );
     }
 
     #[test]

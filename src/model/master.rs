@@ -447,6 +447,26 @@ mod tests {
     use crate::core::scenario::{run_default, Run};
     use crate::core::ControllerKind;
 
+    /// The summary as JSON text: equal texts are equal bits (−0.0 included).
+    fn json(s: &Summary) -> String {
+        serde_json::to_string(s).unwrap()
+    }
+
+    /// `qf_run_case`'s path, which keeps no trace, gives `traced`'s summary to the bit, with
+    /// and without a command and a measurement delay.
+    fn assert_summary_of_no_trace(spec: &CaseSpec, traced: &Summary) {
+        assert_eq!(json(&summarize_case(spec).unwrap()), json(traced));
+        let delayed = CaseSpec {
+            command_delay: 2,
+            measurement_delay: 1,
+            ..spec.clone()
+        };
+        assert_eq!(
+            json(&summarize_case(&delayed).unwrap()),
+            json(&run_case(&delayed).unwrap().summary)
+        );
+    }
+
     /// The direct Gauss–Seidel master through the `_paper` (direct feedthrough) sessions
     /// gives the native run to the bit.
     #[test]
@@ -463,6 +483,7 @@ mod tests {
             let native = run_default(&scn, kind).unwrap();
             let want = native.summary(&scn, spec.metrics_until);
             assert_eq!(got.summary, want, "{}", kind.name());
+            assert_summary_of_no_trace(&spec, &got.summary);
             assert_eq!(got.trace.state, native.trace.state);
             assert_eq!(got.trace.output, native.trace.output);
             assert_eq!(got.trace.disturbance, native.trace.disturbance);
@@ -486,6 +507,7 @@ mod tests {
             ..CaseSpec::default()
         };
         let got = run_case(&spec).unwrap().summary;
+        assert_summary_of_no_trace(&spec, &got);
         let mut scn = Scenario::printed_limits();
         scn.duration = 4.0;
         let want = run_default(&scn, ControllerKind::Ppasmc)
@@ -516,15 +538,15 @@ mod tests {
                     ..CaseSpec::default()
                 };
                 let traced = run_case(&spec).unwrap();
-                // qf_run_case's path keeps no trace: the same summary, and the trace's
+                assert_summary_of_no_trace(&spec, &traced.summary);
+                // and the summary of the recorded trace
                 let recorded = Run {
                     trace: traced.trace.clone(),
                     outcome: traced.summary.outcome.clone(),
                 };
-                assert_eq!(summarize_case(&spec).unwrap(), traced.summary);
                 assert_eq!(
-                    recorded.summary(&summary_scenario(&spec), spec.metrics_until),
-                    traced.summary
+                    json(&recorded.summary(&summary_scenario(&spec), spec.metrics_until)),
+                    json(&traced.summary)
                 );
                 traced
             };

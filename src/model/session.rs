@@ -456,7 +456,7 @@ impl Session {
         self.read(&c.vrs, c.outputs, out)
     }
 
-    /// Reads checked `vrs`; a value that is not sane is not written.
+    /// Reads checked `vrs`; a Real that is not finite is refused and not written.
     fn read<T: Scalar>(
         &mut self,
         vrs: &[ValueReference],
