@@ -326,14 +326,7 @@ fn bad_parameters_fail_initialization_and_reset_recovers() {
 #[test]
 fn a_filter_beyond_its_discretisation_limit_is_refused() {
     unsafe {
-        for id in [
-            "PPASMC",
-            "ASMC",
-            "APID",
-            "PPASMC_paper",
-            "ASMC_paper",
-            "APID_paper",
-        ] {
+        for id in quadfmu::model::models::controllers().map(|m| m.identifier) {
             let ctl = new(id);
             assert_eq!(set_real(ctl, "filter_omega", 2500.0), QfStatus::Ok);
             expect(qf_initialize(ctl), QfStatus::ModelError, "omega*h = 2.5");

@@ -54,9 +54,8 @@ fn models() -> Vec<&'static str> {
 }
 
 fn controllers() -> Vec<&'static str> {
-    models()
-        .into_iter()
-        .filter(|m| *m != PLANT && *m != HELIX)
+    quadfmu::model::models::controllers()
+        .map(|m| m.identifier)
         .collect()
 }
 

@@ -21,24 +21,13 @@ use quadfmu::model::{Causality, VarType};
 const PLANT: &str = "QuadrotorPlant";
 const HELIX: &str = "HelixReference";
 /// Every controller FMU: the sampled defaults and the direct-feedthrough `_paper` variants.
-const CONTROLLERS: [&str; 6] = [
-    "PPASMC",
-    "ASMC",
-    "APID",
-    "PPASMC_paper",
-    "ASMC_paper",
-    "APID_paper",
-];
-const REAL_MODELS: [&str; 8] = [
-    PLANT,
-    "PPASMC",
-    "ASMC",
-    "APID",
-    HELIX,
-    "PPASMC_paper",
-    "ASMC_paper",
-    "APID_paper",
-];
+fn controllers() -> impl Iterator<Item = &'static str> {
+    quadfmu::model::models::controllers().map(|m| m.identifier)
+}
+/// Every product model.
+fn real_models() -> impl Iterator<Item = &'static str> {
+    MODELS.iter().map(|m| m.identifier)
+}
 
 const STATES: [&str; 12] = [
     "x", "y", "z", "phi", "theta", "psi", "dx", "dy", "dz", "dphi", "dtheta", "dpsi",
@@ -514,7 +503,7 @@ fn option_out_of_range_then_corrected_is_accepted() {
 
 #[test]
 fn controller_zero_mass_fails_exit_initialization() {
-    for model in CONTROLLERS {
+    for model in controllers() {
         expect_init_error(
             model,
             &[("m", 0.0)],
@@ -525,7 +514,7 @@ fn controller_zero_mass_fails_exit_initialization() {
 
 #[test]
 fn controller_thrust_limits_inverted_fail_exit_initialization() {
-    for model in CONTROLLERS {
+    for model in controllers() {
         expect_init_error(
             model,
             &[("U1_min", 20.0), ("U1_max", -20.0)],
@@ -536,7 +525,7 @@ fn controller_thrust_limits_inverted_fail_exit_initialization() {
 
 #[test]
 fn controller_uz_min_fraction_outside_unit_interval_fails() {
-    for model in CONTROLLERS {
+    for model in controllers() {
         expect_init_error(
             model,
             &[("uz_min_fraction", 1.0)],
@@ -645,7 +634,7 @@ fn non_finite_plant_input_is_refused_at_set() {
 
 #[test]
 fn non_finite_controller_input_is_refused_at_set() {
-    for model in CONTROLLERS {
+    for model in controllers() {
         let (f, _) = init_with(model, &[]);
         let before = f.real_output_bits();
         assert_eq!(f.set_named("dpsi", f64::NAN), fmi2Error);
@@ -777,7 +766,7 @@ fn fmu_state_saved_before_plant_error_resumes_stepping() {
 
 #[test]
 fn do_step_after_terminate_is_illegal_on_every_real_model() {
-    for model in REAL_MODELS {
+    for model in real_models() {
         let (f, _) = init_with(model, &[]);
         assert_eq!(f.step(0.0, H), fmi2OK, "{model}");
         assert_eq!(unsafe { fmi2Terminate(f.c) }, fmi2OK);
@@ -794,7 +783,7 @@ fn do_step_after_terminate_is_illegal_on_every_real_model() {
 
 #[test]
 fn do_step_before_exit_initialization_is_illegal_on_every_real_model() {
-    for model in REAL_MODELS {
+    for model in real_models() {
         let f = Fmu::of(model, "a");
         f.enter_init();
         assert_eq!(f.step(0.0, H), fmi2Error);
@@ -857,7 +846,7 @@ fn guid_of_nothing_is_refused_with_null() {
 
 #[test]
 fn guid_with_one_character_changed_is_refused() {
-    for model in REAL_MODELS {
+    for model in real_models() {
         let mut g = entry(model).guid().as_bytes().to_vec();
         let i = g.len() / 2;
         g[i] = if g[i] == b'0' { b'1' } else { b'0' };
@@ -941,7 +930,7 @@ fn two_apid_loops_interleaved_equal_sequential() {
 fn two_instances_of_each_real_model_interleaved_equal_sequential() {
     // Each model alone, driven by the same open-loop input sequence in two instances with
     // different inputs; outputs compared at every step.
-    for model in REAL_MODELS {
+    for model in real_models() {
         let f = Fmu::of(model, "probe");
         let inputs: Vec<u32> = f
             .entry
@@ -988,7 +977,7 @@ fn two_instances_of_each_real_model_interleaved_equal_sequential() {
 
 #[test]
 fn reset_reproduces_the_first_closed_loop_run_bit_exactly() {
-    for controller in CONTROLLERS {
+    for controller in controllers() {
         let mut l = Loop::new(controller, "a");
         let first = l.run_to(1.0);
         l.reset();

@@ -91,14 +91,6 @@ impl BandExit {
     }
 }
 
-/// The first sample time after which |e| stays within `band` to the end; `None` if the last
-/// sample is outside it.
-pub fn convergence_time(t: &[f64], e: &[f64], band: f64) -> Option<f64> {
-    let mut exit = BandExit::default();
-    t.iter().zip(e).for_each(|(&t, &e)| exit.push(t, e, band));
-    exit.time(t.first().copied())
-}
-
 /// The axes of Tables 1–2.
 pub const TABLE_AXES: [&str; 4] = ["x", "y", "z", "psi"];
 
@@ -195,6 +187,13 @@ mod tests {
         );
     }
 
+    /// The first sample time after which |e| stays within `band` to the end.
+    fn convergence_time(t: &[f64], e: &[f64], band: f64) -> Option<f64> {
+        let mut exit = BandExit::default();
+        t.iter().zip(e).for_each(|(&t, &e)| exit.push(t, e, band));
+        exit.time(t.first().copied())
+    }
+
     #[test]
     fn convergence_time_is_the_last_exit_from_the_band() {
         let t = [0.0, 1.0, 2.0, 3.0, 4.0];
@@ -204,6 +203,7 @@ mod tests {
         );
         assert_eq!(convergence_time(&t, &[0.0; 5], 0.5), Some(0.0));
         assert_eq!(convergence_time(&t, &[0.0, 0.0, 0.0, 0.0, 1.0], 0.5), None);
+        assert_eq!(convergence_time(&[], &[], 0.5), None);
     }
 
     #[test]

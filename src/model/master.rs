@@ -11,7 +11,7 @@ use std::collections::VecDeque;
 
 use serde::{Deserialize, Serialize};
 
-use super::models::{by_identifier, HELIX, PLANT};
+use super::models::{controllers, HELIX, PLANT};
 use super::session::{Checked, Session};
 use super::trace::{OutputSlot, APPLIED, COMMANDS, REFERENCE, REPORTING_OUTPUTS, STATES};
 use super::variable::{Causality, VarType};
@@ -276,8 +276,8 @@ pub fn summarize_case(spec: &CaseSpec) -> Result<Summary, String> {
 
 /// Runs one case, recording its samples in `trace` if given.
 fn run(spec: &CaseSpec, mut trace: Option<&mut Trace>) -> Result<Summary, String> {
-    let entry = by_identifier(&spec.controller)
-        .filter(|e| !std::ptr::eq(*e, &PLANT) && !std::ptr::eq(*e, &HELIX))
+    let entry = controllers()
+        .find(|e| e.identifier == spec.controller)
         .ok_or_else(|| format!("unknown controller '{}'", spec.controller))?;
     if !(spec.step > 0.0 && spec.step.is_finite()) {
         return Err(format!("step must be finite and > 0, got {}", spec.step));

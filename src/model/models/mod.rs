@@ -48,6 +48,14 @@ pub static PRODUCTS: [&ModelEntry; 8] = [
     &APID_PAPER,
 ];
 
+/// The controller FMUs among the products: every one but the plant and the reference.
+pub fn controllers() -> impl Iterator<Item = &'static ModelEntry> {
+    PRODUCTS
+        .iter()
+        .copied()
+        .filter(|m| !std::ptr::eq(*m, &PLANT) && !std::ptr::eq(*m, &HELIX))
+}
+
 /// The product model named `identifier`.
 pub fn by_identifier(identifier: &str) -> Option<&'static ModelEntry> {
     PRODUCTS
