@@ -60,6 +60,27 @@ pub struct ControlOutput {
     pub uz_floored: bool,
 }
 
+impl ControlOutput {
+    /// Whether every Real of the output is finite.
+    pub fn is_finite(&self) -> bool {
+        let c = self.command.to_array();
+        let scalars = [c[0], c[1], c[2], c[3], self.phi_d, self.theta_d];
+        // six at a time, without early exits: loops the compiler unrolls
+        [
+            &scalars,
+            &self.error,
+            &self.s,
+            &self.d_hat,
+            &self.xi,
+            &self.envelope_lower,
+            &self.envelope_upper,
+            &self.rho_c,
+        ]
+        .iter()
+        .fold(true, |f, a| a.iter().fold(f, |f, v| f & v.is_finite()))
+    }
+}
+
 /// A sampled flight controller: its outputs depend on the current inputs and its internal
 /// states (direct feedthrough); its internal states advance over one interval with the inputs
 /// held. One sample is computed once ([`Controller::evaluate`]) and then both read

@@ -7,6 +7,7 @@ use serde::{de::DeserializeOwned, Serialize};
 
 use super::table::{resolve, Access, Field};
 use super::variable::{ValueReference, VarType, Variable};
+use crate::core::ControlOutput;
 
 /// `DefaultExperiment` of the model description, in seconds.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -64,6 +65,13 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
 
     /// Called after the host read outputs.
     fn outputs_read(&mut self) {}
+
+    /// Writes a controller's outputs to `out`, exactly what its output variables give (the
+    /// native master's read of a sample: one call instead of one per variable); false, and
+    /// nothing written, for a model that is not a controller.
+    fn control_output(&self, _out: &mut ControlOutput) -> bool {
+        false
+    }
 
     /// `fmi2ExitInitializationMode`: validate the parameters and build the core objects.
     fn exit_initialization(&mut self) -> Result<(), String>;
@@ -141,6 +149,7 @@ pub trait DynModel: Send {
     }
     fn set_time(&mut self, t: f64);
     fn outputs_read(&mut self);
+    fn control_output(&self, out: &mut ControlOutput) -> bool;
     fn exit_initialization(&mut self) -> Result<(), String>;
     fn update_parameters(&mut self) -> Result<(), String>;
     fn check_step(&self, t: f64, h: f64) -> Result<(), String>;
@@ -276,6 +285,9 @@ impl<M: Model> DynModel for M {
     }
     fn outputs_read(&mut self) {
         Model::outputs_read(self)
+    }
+    fn control_output(&self, out: &mut ControlOutput) -> bool {
+        Model::control_output(self, out)
     }
     fn exit_initialization(&mut self) -> Result<(), String> {
         Model::exit_initialization(self)

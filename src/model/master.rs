@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use super::models::{controllers, HELIX, PLANT};
 use super::session::{Checked, Session};
-use super::trace::{OutputSlot, APPLIED, COMMANDS, REFERENCE, REPORTING_OUTPUTS, STATES};
+use super::trace::{APPLIED, COMMANDS, REFERENCE, STATES};
 use super::variable::{Causality, VarType};
 use crate::core::controller::ControlOutput;
 use crate::core::scenario::{sane_command, Outcome, Scenario, Summary, SummaryBuilder, Trace};
@@ -145,76 +145,18 @@ fn reals(s: &Session, names: &[&str]) -> Result<Checked<f64>, String> {
     s.checked(&vrs).map_err(|e| e.message)
 }
 
-/// The controller's outputs, read each sample into a [`ControlOutput`]: the Real ones and the
-/// Boolean ones each in one `get`, stored through slots resolved from their names once.
-struct Outputs {
-    real_vrs: Checked<f64>,
-    real_slots: Vec<OutputSlot>,
-    reals: Vec<f64>,
-    bool_vrs: Checked<bool>,
-    bool_slots: Vec<OutputSlot>,
-    bools: Vec<bool>,
-}
-
-impl Outputs {
-    fn of(s: &Session) -> Result<Outputs, String> {
-        let (mut real_vrs, mut real_slots, mut bool_vrs, mut bool_slots) =
-            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-        for v in s.entry().variables() {
-            // The outputs a ControlOutput holds; the monitor's reporting outputs are not
-            // recorded.
-            if v.causality != Causality::Output || REPORTING_OUTPUTS.contains(&v.name) {
-                continue;
-            }
-            let slot = OutputSlot::of(v.name).ok_or_else(|| {
-                format!(
-                    "{}: unknown controller output {}",
-                    s.entry().identifier,
-                    v.name
-                )
-            })?;
-            if v.ty == VarType::Real {
-                real_vrs.push(v.vr);
-                real_slots.push(slot);
-            } else {
-                bool_vrs.push(v.vr);
-                bool_slots.push(slot);
-            }
-        }
-        let err = |e: super::session::SessionError| e.message;
-        Ok(Outputs {
-            reals: vec![0.0; real_vrs.len()],
-            bools: vec![false; bool_vrs.len()],
-            real_vrs: s.checked(&real_vrs).map_err(err)?,
-            real_slots,
-            bool_vrs: s.checked(&bool_vrs).map_err(err)?,
-            bool_slots,
-        })
-    }
-
-    /// The controller's output as the core type.
-    fn read(&mut self, s: &mut Session) -> Result<ControlOutput, String> {
-        s.get_checked(&self.real_vrs, &mut self.reals)
-            .map_err(|e| e.message)?;
-        s.get_checked(&self.bool_vrs, &mut self.bools)
-            .map_err(|e| e.message)?;
-        let mut o = ControlOutput::default();
-        for (slot, &v) in self.real_slots.iter().zip(&self.reals) {
-            slot.store(&mut o, v);
-        }
-        for (slot, &b) in self.bool_slots.iter().zip(&self.bools) {
-            slot.store(&mut o, b as u8 as f64);
-        }
-        Ok(o)
-    }
-}
-
 /// Reads `N` Real values (no allocation: the loop reads every sample).
 fn read_array<const N: usize>(s: &mut Session, vrs: &Checked<f64>) -> Result<[f64; N], String> {
     debug_assert_eq!(vrs.len(), N);
     let mut out = [0.0; N];
     s.get_checked(vrs, &mut out).map_err(|e| e.message)?;
     Ok(out)
+}
+
+/// The controller's outputs of this sample into `out` (one read of all its output
+/// variables).
+fn read_outputs(s: &mut Session, out: &mut ControlOutput) -> Result<(), String> {
+    s.control_output(out).map_err(|e| e.message)
 }
 
 /// The 24 controller inputs: the plant states, then the reference.
@@ -312,7 +254,6 @@ fn run(spec: &CaseSpec, mut trace: Option<&mut Trace>) -> Result<Summary, String
     let vr_plant_in = reals(&plant, &COMMANDS)?;
     let (vr_applied, vr_disturbance) =
         (reals(&plant, &APPLIED[..4])?, reals(&plant, &APPLIED[4..])?);
-    let mut outs = Outputs::of(&ctl)?;
 
     // The connectors before the first exchange.
     let x0: [f64; 12] = read_array(&mut plant, &vr_state)?;
@@ -351,6 +292,7 @@ fn run(spec: &CaseSpec, mut trace: Option<&mut Trace>) -> Result<Summary, String
     }
     let mut summary = SummaryBuilder::new(h, spec.metrics_until);
     let mut outcome = Outcome::Completed;
+    let mut out = ControlOutput::default();
     let mut t = 0.0;
     for _ in 0..n {
         let r: [f64; 12] = read_array(&mut reference, &vr_ref)?;
@@ -361,20 +303,21 @@ fn run(spec: &CaseSpec, mut trace: Option<&mut Trace>) -> Result<Summary, String
             Some(_) => read_array::<1>(&mut plant, &vr_disturbance)?[0],
             None => 0.0,
         };
-        let (u, out): ([f64; 4], ControlOutput) = match spec.order {
+        let u: [f64; 4] = match spec.order {
             MasterOrder::GaussSeidel => {
                 let xm = measured.push(x);
                 ctl.set_checked(&vr_ctl_in, &controller_inputs(&xm, &r))
                     .map_err(|e| e.message)?;
-                (read_array(&mut ctl, &vr_ctl_cmd)?, outs.read(&mut ctl)?)
+                read_outputs(&mut ctl, &mut out)?;
+                read_array(&mut ctl, &vr_ctl_cmd)?
             }
             MasterOrder::Jacobi => {
+                read_outputs(&mut ctl, &mut out)?;
                 let u = read_array(&mut ctl, &vr_ctl_cmd)?;
-                let out = outs.read(&mut ctl)?;
                 let xm = measured.push(x);
                 ctl.set_checked(&vr_ctl_in, &controller_inputs(&xm, &r))
                     .map_err(|e| e.message)?;
-                (u, out)
+                u
             }
         };
         let applied_cmd = commanded.push(u);
@@ -446,6 +389,7 @@ mod tests {
     use super::*;
     use crate::core::scenario::{run_default, Run};
     use crate::core::ControllerKind;
+    use crate::model::session::ErrorKind;
 
     /// The summary as JSON text: equal texts are equal bits (−0.0 included).
     fn json(s: &Summary) -> String {
@@ -571,6 +515,71 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// `Session::control_output`, the master's one read of a sample, gives what the output
+    /// variables give one by one, in every controller FMU: before initialization, after it,
+    /// after an input changed and after steps; and an output that is not finite is refused
+    /// as the read of its variable refuses it.
+    #[test]
+    fn the_bulk_read_of_a_sample_is_its_output_variables() {
+        use super::super::session::SessionError;
+        use super::super::trace::{OutputSlot, REPORTING_OUTPUTS};
+        let one_by_one = |s: &mut Session| -> Result<ControlOutput, SessionError> {
+            let mut o = ControlOutput::default();
+            for v in s.entry().variables() {
+                if v.causality != Causality::Output || REPORTING_OUTPUTS.contains(&v.name) {
+                    continue;
+                }
+                let slot = OutputSlot::of(v.name).unwrap();
+                if v.ty == VarType::Real {
+                    let mut x = [0.0];
+                    s.get(&[v.vr], &mut x)?;
+                    slot.store(&mut o, x[0]);
+                } else {
+                    let mut b = [false];
+                    s.get(&[v.vr], &mut b)?;
+                    slot.store(&mut o, b[0] as u8 as f64);
+                }
+            }
+            Ok(o)
+        };
+        let bulk = |s: &mut Session| {
+            let mut o = ControlOutput::default();
+            s.control_output(&mut o).map(|()| o)
+        };
+        for entry in controllers() {
+            let id = entry.identifier;
+            let mut s = Session::new(entry);
+            let inputs = reals(&s, &[&STATES[..], &REFERENCE[..]].concat()).unwrap();
+            let mut u: [f64; 24] = std::array::from_fn(|i| 0.05 * (i as f64 - 11.5));
+            s.set_checked(&inputs, &u).unwrap();
+            assert_eq!(bulk(&mut s).unwrap(), one_by_one(&mut s).unwrap(), "{id}");
+            s.setup_experiment(0.0, None).unwrap();
+            s.enter_initialization().unwrap();
+            s.exit_initialization().unwrap();
+            let mut t = 0.0;
+            for _ in 0..5 {
+                assert_eq!(bulk(&mut s).unwrap(), one_by_one(&mut s).unwrap(), "{id}");
+                u[0] += 0.01;
+                s.set_checked(&inputs, &u).unwrap();
+                assert_eq!(bulk(&mut s).unwrap(), one_by_one(&mut s).unwrap(), "{id}");
+                s.do_step(t, 1e-3).unwrap();
+                t += 1e-3;
+            }
+            if id.ends_with("_paper") {
+                // x − x_d overflows
+                (u[0], u[12]) = (1e308, -1e308);
+                s.set_checked(&inputs, &u).unwrap();
+                let (a, b) = (bulk(&mut s).unwrap_err(), one_by_one(&mut s).unwrap_err());
+                assert_eq!(a.kind, ErrorKind::NonFiniteOutput, "{id}: {a}");
+                assert_eq!(a, b, "{id}");
+                assert!(a.message.contains("no value was returned"), "{id}: {a}");
+            }
+        }
+        let mut plant = Session::new(&PLANT);
+        let e = bulk(&mut plant).unwrap_err();
+        assert_eq!(e.kind, ErrorKind::UnknownVariable, "{e}");
     }
 
     #[test]

@@ -9,6 +9,7 @@ use std::marker::PhantomData;
 
 use super::adapter::{DynModel, ModelEntry, Refused, StepFailure, Warnings};
 use super::variable::{Causality, ValueReference, VarType, Variability, Variable};
+use crate::core::ControlOutput;
 
 /// Where an instance is in its life. Codes are explicit: they are stored in serialized states.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -204,6 +205,11 @@ fn variable_of<T: Scalar>(
     })
 }
 
+/// Whether `var` is a tunable parameter.
+fn tunable(var: &Variable) -> bool {
+    var.causality == Causality::Parameter && var.variability == Variability::Tunable
+}
+
 /// Value references of one model checked once (each exists and is of type `T`), for a master
 /// that exchanges the same ones every sample: [`Session::get_checked`] and
 /// [`Session::set_checked`] skip the table lookups of every call; the phase, whether each may
@@ -215,6 +221,10 @@ pub struct Checked<T> {
     vars: Vec<&'static Variable>,
     /// Whether one of them is an output (reading it tells the model, see [`Session::get`]).
     outputs: bool,
+    /// Whether every one may be set before initialization, and after it.
+    settable: [bool; 2],
+    /// Whether one is a tunable parameter (a set after initialization may roll back).
+    tunable: bool,
     _type: PhantomData<T>,
 }
 
@@ -407,6 +417,8 @@ impl Session {
             entry: self.state.entry,
             vrs: vrs.to_vec(),
             outputs: vars.iter().any(|v| v.causality == Causality::Output),
+            settable: [false, true].map(|init| vars.iter().all(|v| v.settable(init).is_ok())),
+            tunable: vars.iter().any(|v| tunable(v)),
             vars,
             _type: PhantomData,
         })
@@ -456,6 +468,35 @@ impl Session {
         self.read(&c.vrs, c.outputs, out)
     }
 
+    /// Every output of a controller at once, into `out`
+    /// ([`super::adapter::Model::control_output`]), checked as [`Session::get`] checks a read
+    /// of all its output variables: a Real that is not finite is refused, naming it, and the
+    /// model learns that outputs were read.
+    pub fn control_output(&mut self, out: &mut ControlOutput) -> Result<()> {
+        self.expect_not_fatal()?;
+        let id = self.state.entry.identifier;
+        if !self.state.model.control_output(out) {
+            return err(
+                ErrorKind::UnknownVariable,
+                format!("{id} is not a controller: it has no controller outputs"),
+            );
+        }
+        if !out.is_finite() {
+            // the reads of the variables name the first output that is not finite
+            let vrs: Vec<ValueReference> = (self.state.entry.variables().iter())
+                .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
+                .map(|v| v.vr)
+                .collect();
+            self.get(&vrs, &mut vec![0.0; vrs.len()])?;
+            return err(
+                ErrorKind::NonFiniteOutput,
+                format!("{id}: an output is not finite"),
+            );
+        }
+        self.state.model.outputs_read();
+        Ok(())
+    }
+
     /// Reads checked `vrs`; a Real that is not finite is refused and not written.
     fn read<T: Scalar>(
         &mut self,
@@ -492,22 +533,25 @@ impl Session {
     /// rolls the whole set back.
     pub fn set<T: Scalar>(&mut self, vrs: &[ValueReference], values: &[T]) -> Result<()> {
         let entry = self.state.entry;
-        self.write(vrs, values, |i| variable_of::<T>(entry, vrs[i]))
+        self.write(vrs, values, |i| variable_of::<T>(entry, vrs[i]), None)
     }
 
     /// [`Session::set`] of value references checked once (the phase and the values are
     /// checked at every call).
     pub fn set_checked<T: Scalar>(&mut self, c: &Checked<T>, values: &[T]) -> Result<()> {
         self.expect_own(c)?;
-        self.write(&c.vrs, values, |i| Ok(c.vars[i]))
+        let known = c.settable[self.state.phase.initialized() as usize].then_some(c.tunable);
+        self.write(&c.vrs, values, |i| Ok(c.vars[i]), known)
     }
 
-    /// [`Session::set`], with `var(i)` the variable of `vrs[i]`.
+    /// [`Session::set`], with `var(i)` the variable of `vrs[i]`; `known`: every variable is
+    /// known to be settable in this phase, and whether one is a tunable parameter.
     fn write<T: Scalar>(
         &mut self,
         vrs: &[ValueReference],
         values: &[T],
         var: impl Fn(usize) -> Result<&'static Variable>,
+        known: Option<bool>,
     ) -> Result<()> {
         self.expect(
             &[
@@ -518,21 +562,22 @@ impl Session {
             "setting a variable",
         )?;
         let initialized = self.state.phase.initialized();
-        let mut tunable = false;
+        let mut any_tunable = known.unwrap_or(false);
         for (i, &v) in values.iter().enumerate().take(vrs.len()) {
             let var = var(i)?;
-            var.settable(initialized).map_err(|m| SessionError {
-                kind: ErrorKind::NotSettable,
-                message: m,
-            })?;
+            if known.is_none() {
+                var.settable(initialized).map_err(|m| SessionError {
+                    kind: ErrorKind::NotSettable,
+                    message: m,
+                })?;
+                any_tunable |= tunable(var);
+            }
             T::check(var, v).map_err(|m| SessionError {
                 kind: ErrorKind::InvalidArgument,
                 message: format!("{}: {m}; nothing was set", var.label()),
             })?;
-            tunable |=
-                var.causality == Causality::Parameter && var.variability == Variability::Tunable;
         }
-        let rollback = (initialized && tunable).then(|| self.state.model.clone_box());
+        let rollback = (initialized && any_tunable).then(|| self.state.model.clone_box());
         let mut result = T::write(self.state.model.as_mut(), vrs, values).or_else(|vr| {
             err(
                 ErrorKind::ModelError,

@@ -802,6 +802,10 @@ macro_rules! controller_model {
             fn outputs_read(&mut self) {
                 self.note_read()
             }
+            fn control_output(&self, out: &mut $crate::core::ControlOutput) -> bool {
+                self.with_out(|o| *out = *o);
+                true
+            }
             fn exit_initialization(&mut self) -> Result<(), String> {
                 self.init()
             }
