@@ -72,7 +72,9 @@ def timed(s: spec.Spec, cases: List[spec.Case], workers: int, runner: str,
 def main(argv: List[str]) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rounds", type=int, default=3)
-    ap.add_argument("--cases", type=int, default=80, help="native cases per run")
+    # 200 native cases (~8 s sequential at ~42 ms a case): with fewer, the tail of the last
+    # batch (half a batch of 1/16 of the run on one worker) weighs more than in a campaign.
+    ap.add_argument("--cases", type=int, default=200, help="native cases per run")
     ap.add_argument("--fmu-cases", type=int, default=8, help="fmu cases per run")
     ap.add_argument("--big", type=int, default=1000, help="the 1000-case native run")
     ap.add_argument("--json", type=Path, default=None)

@@ -85,9 +85,9 @@ def cmd_paper(args: argparse.Namespace) -> int:
               "it: cargo run --release --bin paper -- OUT)", file=sys.stderr)
         return 2
     if args.tuning is not None:
-        from .campaign.cli import _needs
+        from .campaign.cli import require_extra
 
-        _needs()  # the campaign extra (pyarrow) reads the tuning campaign
+        require_extra("quadfmu paper --tuning")  # pyarrow reads the tuning campaign
 
     print(f"== the paper's scenarios through the FMUs with fmpy ({args.duration:g} s "
           f"simulated, metrics over the first {paper.METRICS_WINDOW:g} s, communication step "

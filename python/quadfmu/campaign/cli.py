@@ -26,7 +26,9 @@ from typing import Any, List, Optional
 SUBCOMMANDS = ("report", "replay", "tuning")
 
 
-def _needs() -> None:
+def require_extra(command: str = "quadfmu campaign") -> None:
+    """Exits naming what is missing if the campaign extra (dask, distributed, pyarrow) is not
+    installed; ``command`` is the command that needs it, for the message."""
     missing = []
     for mod in ("dask", "distributed", "pyarrow"):
         try:
@@ -34,7 +36,7 @@ def _needs() -> None:
         except ImportError:
             missing.append(mod)
     if missing:
-        raise SystemExit(f"quadfmu campaign: needs {', '.join(missing)}: "
+        raise SystemExit(f"{command}: needs {', '.join(missing)}: "
                          "pip install 'quadfmu[campaign]' (or the pinned requirements.txt)")
 
 
@@ -181,7 +183,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     sub = argv[0] if argv and argv[0] in SUBCOMMANDS else None
     args = parser(sub).parse_args(argv[1:] if sub else argv)
-    _needs()
+    require_extra()
     from .. import locate, native
     from .spec import SpecError
     from .store import StoreError
