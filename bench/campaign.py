@@ -72,8 +72,8 @@ def timed(s: spec.Spec, cases: List[spec.Case], workers: int, runner: str,
 def main(argv: List[str]) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rounds", type=int, default=3)
-    # 200 native cases (~8 s sequential at ~42 ms a case): with fewer, the tail of the last
-    # batch (half a batch of 1/16 of the run on one worker) weighs more than in a campaign.
+    # 200 native cases, ~8 s sequential at ~42 ms a case (was 80, ~3.4 s since the native
+    # master got faster): a longer run sees more of the same load in each configuration.
     ap.add_argument("--cases", type=int, default=200, help="native cases per run")
     ap.add_argument("--fmu-cases", type=int, default=8, help="fmu cases per run")
     ap.add_argument("--big", type=int, default=1000, help="the 1000-case native run")

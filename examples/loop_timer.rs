@@ -10,7 +10,8 @@
 //!   one warm-up run) it prints `{"ready": true, ...}`; then `time N` runs `scenario::run` N
 //!   times and prints `{"times_s": [...]}` (wall time of each run), `metrics` prints the JSON
 //!   of `--metrics`, `quit` ends it. Each run builds its controller from the parameters and
-//!   keeps its full trace, exactly as the native runner does.
+//!   keeps its full trace, as `scenario::run` does (the campaigns' native runner,
+//!   `qf_run_case`, runs the master of `model::master` and keeps no trace).
 //! - `--time N`: N timed runs after a warm-up, one `{"times_s": [...]}` line.
 //! - `--batch L` (with any mode): each run is `core::batch::run_batch` of L cases in
 //!   lock-step instead of one `scenario::run`: case 0 is the comparison scenario, the others
