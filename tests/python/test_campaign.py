@@ -401,6 +401,47 @@ CLUSTER = TINY.replace("samples = 3", "samples = 10").replace("duration = 1.0",
                                                               "duration = 2.0")
 
 
+def test_warming_the_fmu_runner_readies_the_fmus_of_the_campaign():
+    """A worker's warm-up (the cluster's start) extracts and instantiates the FMUs the
+    campaign's cases run, so that the first batch does not: a case then makes no instance."""
+    runners.warm("fmu", ["ASMC", "ASMC"])
+    pool = runners._STATE["fmu_pool"]
+    made = pool.created
+    summary = runners.runner("fmu")({"controller": "ASMC", "duration": 0.01})
+    assert summary["outcome"] == "Completed"
+    assert pool.created == made
+
+
+def test_a_gather_left_by_ctrl_c_ends_quietly(caplog):
+    """The race the test above can meet (about once in ten under load): a gather that Ctrl-C
+    left pending ends with distributed's private AllExit when the client closes, which
+    asyncio would print as "Task exception was never retrieved". The engine's loop handler
+    drops exactly those; any other exception of the loop is still reported."""
+    import asyncio
+    import gc
+    import logging
+
+    from distributed import Client, LocalCluster
+    from distributed.client import AllExit
+
+    async def orphan(exc: Exception) -> None:
+        async def raises() -> None:
+            raise exc
+
+        asyncio.ensure_future(raises())  # finished, never retrieved
+        await asyncio.sleep(0.05)
+        gc.collect()
+
+    with LocalCluster(n_workers=0, processes=False, dashboard_address=None) as cluster, \
+            Client(cluster) as client, caplog.at_level(logging.ERROR, logger="asyncio"):
+        engine._quiet_orphaned_gathers(client)
+        client.sync(orphan, AllExit())
+        client.sync(orphan, ValueError("a real error"))
+    logged = [r.getMessage() + repr(r.exc_info) for r in caplog.records if r.name == "asyncio"]
+    assert not any("AllExit" in m for m in logged), logged
+    assert any("a real error" in m for m in logged), logged
+
+
 def test_a_real_cluster_that_loses_a_worker_gives_every_case_once(tmp_path):
     """`dask scheduler` and two `dask worker` processes on localhost; the campaign runs on
     them; as soon as the first batch is stored, one worker is killed (SIGKILL, in the middle

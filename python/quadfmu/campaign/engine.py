@@ -193,7 +193,7 @@ def run(spec: Spec, out: Path, *, scheduler: Optional[str] = None,
     bar = Progress(len(cases), result.skipped, enabled=progress)
     t_start = time.perf_counter()
     if workers == 0:
-        runners.warm(runner)
+        runners.warm(runner, [c.fmu for c in spec.controllers])
         result.workers = 1
         result.batch_size = batch_size or spec.batch_size or auto_batch_size(len(pending), 1)
         batches = _batches(pending, result.batch_size)
@@ -245,10 +245,11 @@ def _run_dask(spec: Spec, runner: str, scheduler: Optional[str], workers: Option
         client = Client(scheduler, timeout="30s")
         client.wait_for_workers(1, timeout=120)
         where = f"the cluster at {scheduler}"
+    _quiet_orphaned_gathers(client)
     try:
-        # every worker imports the runner and loads the library (or its FMU pool) now: the
-        # cluster's start, paid once, not the first batch's
-        client.run(runners.warm, runner)
+        # every worker imports the runner and loads the library (or extracts and instantiates
+        # the FMUs in its pool) now: the cluster's start, paid once, not the first batch's
+        client.run(runners.warm, runner, [c.fmu for c in spec.controllers])
         result.startup = time.perf_counter() - t_start
         result.workers = len(client.nthreads())
         result.batch_size = batch_size or spec.batch_size or auto_batch_size(
@@ -272,6 +273,23 @@ def _run_dask(spec: Spec, runner: str, scheduler: Optional[str], workers: Option
             if cluster is not None:
                 cluster.close(timeout=10)
     return result
+
+
+def _quiet_orphaned_gathers(client: Any) -> None:
+    """distributed's gather stops waiting early by raising its private ``AllExit``; a gather
+    that Ctrl-C left pending gets one when the client closes, and asyncio then prints its
+    traceback as "Task exception was never retrieved" (a race, seen in about one Ctrl-C in
+    ten under load). Drop exactly those on the client's event loop; every other exception
+    goes to asyncio's default handler."""
+    import asyncio
+
+    from distributed.client import AllExit
+
+    def handler(loop: Any, context: Dict[str, Any]) -> None:
+        if not isinstance(context.get("exception"), AllExit):
+            loop.default_exception_handler(context)
+
+    client.loop.add_callback(lambda: asyncio.get_running_loop().set_exception_handler(handler))
 
 
 def _run_on(client: Any, runner: str, batches: Sequence[Sequence[Case]],

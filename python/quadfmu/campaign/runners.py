@@ -46,6 +46,7 @@ def _fmu_run() -> Callable[[Mapping[str, Any]], Dict[str, Any]]:
     from .. import masters
 
     pool = masters.FmuPool()  # one per process: the FMUs extracted once, instances reset
+    _STATE["fmu_pool"] = pool
     return lambda case: masters.run_case_fmu(case, pool)
 
 
@@ -62,15 +63,21 @@ def runner(name: str) -> Callable[[Mapping[str, Any]], Dict[str, Any]]:
     return fn
 
 
-def warm(name: str) -> int:
-    """Make runner ``name`` ready in this process (imports, the library, the FMU pool): run
-    on every worker when a campaign starts, so that this cost is the cluster's start, not
-    the first batch's. The process id."""
+def warm(name: str, controllers: Sequence[str] = ()) -> int:
+    """Make runner ``name`` ready in this process (imports, the library; for the fmu runner
+    the FMUs that cases of the controller FMUs ``controllers`` run, extracted and
+    instantiated in its pool): run on every worker when a campaign starts, so that this cost
+    is the cluster's start, not the first batch's. The process id."""
     runner(name)
     if name == "native":
         from .. import native
 
         native.library()
+    else:
+        from ..masters import HELIX, PLANT
+
+        for identifier in (HELIX, *dict.fromkeys(controllers), PLANT):
+            _STATE["fmu_pool"].instance(identifier)
     return os.getpid()
 
 
