@@ -309,6 +309,8 @@ fn run(spec: &CaseSpec, mut trace: Option<&mut Trace>) -> Result<Summary, String
                 ctl.set_checked(&vr_ctl_in, &controller_inputs(&xm, &r))
                     .map_err(|e| e.message)?;
                 read_outputs(&mut ctl, &mut out)?;
+                // the commands through their variables: the connector to the plant, wired
+                // by name as any master wires it (`out.command` holds the same values)
                 read_array(&mut ctl, &vr_ctl_cmd)?
             }
             MasterOrder::Jacobi => {
@@ -568,6 +570,25 @@ mod tests {
                 t += 1e-3;
             }
             if id.ends_with("_paper") {
+                // the direct variant commits the sample the host read: the bulk read counts
+                // as a read, as the reads one by one do
+                let started = |u: &[f64; 24]| {
+                    let mut s = Session::new(entry);
+                    s.set_checked(&inputs, u).unwrap();
+                    s.setup_experiment(0.0, None).unwrap();
+                    s.enter_initialization().unwrap();
+                    s.exit_initialization().unwrap();
+                    s
+                };
+                let (mut by_bulk, mut by_variables) = (started(&u), started(&u));
+                bulk(&mut by_bulk).unwrap();
+                one_by_one(&mut by_variables).unwrap();
+                let moved: [f64; 24] = std::array::from_fn(|i| u[i] + 0.1);
+                for s in [&mut by_bulk, &mut by_variables] {
+                    s.set_checked(&inputs, &moved).unwrap();
+                    s.do_step(0.0, 1e-3).unwrap();
+                }
+                assert_eq!(bulk(&mut by_bulk), bulk(&mut by_variables), "{id}");
                 // x − x_d overflows
                 (u[0], u[12]) = (1e308, -1e308);
                 s.set_checked(&inputs, &u).unwrap();

@@ -212,8 +212,8 @@ fn tunable(var: &Variable) -> bool {
 
 /// Value references of one model checked once (each exists and is of type `T`), for a master
 /// that exchanges the same ones every sample: [`Session::get_checked`] and
-/// [`Session::set_checked`] skip the table lookups of every call; the phase, whether each may
-/// be set, and the values are still checked at every call.
+/// [`Session::set_checked`] skip the table lookups of every call, and whether each may be set
+/// in each phase is known once; the phase and the values are still checked at every call.
 #[derive(Clone)]
 pub struct Checked<T> {
     entry: &'static ModelEntry,
@@ -487,7 +487,7 @@ impl Session {
                 .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
                 .map(|v| v.vr)
                 .collect();
-            self.get(&vrs, &mut vec![0.0; vrs.len()])?;
+            self.read(&vrs, false, &mut vec![0.0; vrs.len()])?;
             return err(
                 ErrorKind::NonFiniteOutput,
                 format!("{id}: an output is not finite"),
@@ -561,9 +561,19 @@ impl Session {
             ],
             "setting a variable",
         )?;
+        if values.len() != vrs.len() {
+            return err(
+                ErrorKind::InvalidArgument,
+                format!(
+                    "{} values for {} value references; nothing was set",
+                    values.len(),
+                    vrs.len()
+                ),
+            );
+        }
         let initialized = self.state.phase.initialized();
         let mut any_tunable = known.unwrap_or(false);
-        for (i, &v) in values.iter().enumerate().take(vrs.len()) {
+        for (i, &v) in values.iter().enumerate() {
             let var = var(i)?;
             if known.is_none() {
                 var.settable(initialized).map_err(|m| SessionError {

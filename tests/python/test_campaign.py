@@ -401,19 +401,24 @@ CLUSTER = TINY.replace("samples = 3", "samples = 10").replace("duration = 1.0",
                                                               "duration = 2.0")
 
 
-def test_warming_the_fmu_runner_readies_the_fmus_of_the_campaign():
+def test_warming_the_fmu_runner_readies_the_fmus_of_the_campaign(monkeypatch):
     """A worker's warm-up (the cluster's start) extracts and instantiates the FMUs the
-    campaign's cases run, so that the first batch does not: a case then makes no instance."""
-    runners.warm("fmu", ["ASMC", "ASMC"])
+    campaign's cases run (a preset names its FMU), so that the first batch does not: a case
+    then makes no instance."""
+    monkeypatch.setattr(runners, "_STATE", {})  # a fresh process's runners
+    text = TINY.replace('controllers = ["PPASMC", "ASMC", "APID"]', 'controllers = ["soft"]')
+    s = spec.loads(text + '\n[presets.soft]\nfmu = "ASMC"\nparameters = { gamma = 1.0 }\n')
+    assert [(c.label, c.fmu) for c in s.controllers] == [("soft", "ASMC")]
+    runners.warm("fmu", [c.fmu for c in s.controllers])
     pool = runners._STATE["fmu_pool"]
-    made = pool.created
+    assert pool.created == 3  # HelixReference, ASMC, QuadrotorPlant
     summary = runners.runner("fmu")({"controller": "ASMC", "duration": 0.01})
     assert summary["outcome"] == "Completed"
-    assert pool.created == made
+    assert pool.created == 3
 
 
 def test_a_gather_left_by_ctrl_c_ends_quietly(caplog):
-    """The race the test above can meet (about once in ten under load): a gather that Ctrl-C
+    """The race test_resume_after_ctrl_c can meet (seen in 2 of 6 runs of this file): a gather that Ctrl-C
     left pending ends with distributed's private AllExit when the client closes, which
     asyncio would print as "Task exception was never retrieved". The engine's loop handler
     drops exactly those; any other exception of the loop is still reported."""

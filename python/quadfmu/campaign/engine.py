@@ -278,18 +278,31 @@ def _run_dask(spec: Spec, runner: str, scheduler: Optional[str], workers: Option
 def _quiet_orphaned_gathers(client: Any) -> None:
     """distributed's gather stops waiting early by raising its private ``AllExit``; a gather
     that Ctrl-C left pending gets one when the client closes, and asyncio then prints its
-    traceback as "Task exception was never retrieved" (a race, seen in about one Ctrl-C in
-    ten under load). Drop exactly those on the client's event loop; every other exception
-    goes to asyncio's default handler."""
+    traceback as "Task exception was never retrieved" (a race: test_resume_after_ctrl_c met
+    it in 2 of 6 runs of its file). Drop exactly those on the client's event loop; every
+    other exception goes to the handler the loop had (asyncio's default if none)."""
     import asyncio
 
-    from distributed.client import AllExit
+    try:
+        from distributed.client import AllExit
+    except ImportError:  # a distributed without it: nothing to drop
+        return
 
-    def handler(loop: Any, context: Dict[str, Any]) -> None:
-        if not isinstance(context.get("exception"), AllExit):
-            loop.default_exception_handler(context)
+    def install() -> None:
+        loop = asyncio.get_running_loop()
+        previous = loop.get_exception_handler()
 
-    client.loop.add_callback(lambda: asyncio.get_running_loop().set_exception_handler(handler))
+        def handler(loop: Any, context: Dict[str, Any]) -> None:
+            if isinstance(context.get("exception"), AllExit):
+                return
+            if previous is not None:
+                previous(loop, context)
+            else:
+                loop.default_exception_handler(context)
+
+        loop.set_exception_handler(handler)
+
+    client.loop.add_callback(install)
 
 
 def _run_on(client: Any, runner: str, batches: Sequence[Sequence[Case]],
