@@ -409,7 +409,7 @@ def test_warming_the_fmu_runner_readies_the_fmus_of_the_campaign(monkeypatch):
     text = TINY.replace('controllers = ["PPASMC", "ASMC", "APID"]', 'controllers = ["soft"]')
     s = spec.loads(text + '\n[presets.soft]\nfmu = "ASMC"\nparameters = { gamma = 1.0 }\n')
     assert [(c.label, c.fmu) for c in s.controllers] == [("soft", "ASMC")]
-    runners.warm("fmu", [c.fmu for c in s.controllers])
+    runners.warm("fmu", s.controllers)
     pool = runners._STATE["fmu_pool"]
     assert pool.created == 3  # HelixReference, ASMC, QuadrotorPlant
     summary = runners.runner("fmu")({"controller": "ASMC", "duration": 0.01})
@@ -418,10 +418,10 @@ def test_warming_the_fmu_runner_readies_the_fmus_of_the_campaign(monkeypatch):
 
 
 def test_a_gather_left_by_ctrl_c_ends_quietly(caplog):
-    """The race test_resume_after_ctrl_c can meet (seen in 2 of 6 runs of this file): a gather that Ctrl-C
-    left pending ends with distributed's private AllExit when the client closes, which
-    asyncio would print as "Task exception was never retrieved". The engine's loop handler
-    drops exactly those; any other exception of the loop is still reported."""
+    """The race test_resume_after_ctrl_c can meet (seen in 2 of 6 runs of this file): a
+    gather that Ctrl-C left pending ends with distributed's private AllExit when the client
+    closes, which asyncio would print as "Task exception was never retrieved". The engine's
+    loop handler drops exactly those; any other exception of the loop is still reported."""
     import asyncio
     import gc
     import logging

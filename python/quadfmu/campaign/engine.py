@@ -193,7 +193,7 @@ def run(spec: Spec, out: Path, *, scheduler: Optional[str] = None,
     bar = Progress(len(cases), result.skipped, enabled=progress)
     t_start = time.perf_counter()
     if workers == 0:
-        runners.warm(runner, [c.fmu for c in spec.controllers])
+        runners.warm(runner, spec.controllers)
         result.workers = 1
         result.batch_size = batch_size or spec.batch_size or auto_batch_size(len(pending), 1)
         batches = _batches(pending, result.batch_size)
@@ -249,7 +249,7 @@ def _run_dask(spec: Spec, runner: str, scheduler: Optional[str], workers: Option
     try:
         # every worker imports the runner and loads the library (or extracts and instantiates
         # the FMUs in its pool) now: the cluster's start, paid once, not the first batch's
-        client.run(runners.warm, runner, [c.fmu for c in spec.controllers])
+        client.run(runners.warm, runner, spec.controllers)
         result.startup = time.perf_counter() - t_start
         result.workers = len(client.nthreads())
         result.batch_size = batch_size or spec.batch_size or auto_batch_size(

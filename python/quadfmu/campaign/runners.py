@@ -63,11 +63,11 @@ def runner(name: str) -> Callable[[Mapping[str, Any]], Dict[str, Any]]:
     return fn
 
 
-def warm(name: str, controllers: Sequence[str] = ()) -> int:
+def warm(name: str, controllers: Sequence[Any] = ()) -> int:
     """Make runner ``name`` ready in this process (imports, the library; for the fmu runner
-    the FMUs that cases of the controller FMUs ``controllers`` run, extracted and
-    instantiated in its pool): run on every worker when a campaign starts, so that this cost
-    is the cluster's start, not the first batch's. The process id."""
+    the FMUs that cases of ``controllers``, a spec's, run, extracted and instantiated in its
+    pool): run on every worker when a campaign starts, so that this cost is the cluster's
+    start, not the first batch's. The process id."""
     runner(name)
     if name == "native":
         from .. import native
@@ -76,7 +76,7 @@ def warm(name: str, controllers: Sequence[str] = ()) -> int:
     else:
         from ..masters import HELIX, PLANT
 
-        for identifier in (HELIX, *dict.fromkeys(controllers), PLANT):
+        for identifier in (HELIX, *dict.fromkeys(c.fmu for c in controllers), PLANT):
             _STATE["fmu_pool"].instance(identifier)
     return os.getpid()
 
