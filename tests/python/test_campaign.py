@@ -417,34 +417,45 @@ def test_warming_the_fmu_runner_readies_the_fmus_of_the_campaign(monkeypatch):
     assert pool.created == 3
 
 
-def test_a_gather_left_by_ctrl_c_ends_quietly(caplog):
-    """The race test_resume_after_ctrl_c can meet (seen in 2 of 6 runs of this file): a
-    gather that Ctrl-C left pending ends with distributed's private AllExit when the client
-    closes, which asyncio would print as "Task exception was never retrieved". The engine's
-    loop handler drops exactly those; any other exception of the loop is still reported."""
-    import asyncio
-    import gc
-    import logging
+def test_a_signal_in_the_dask_phase_is_a_request_to_stop_between_batches():
+    """In the Dask phase Ctrl-C (and the command's SIGTERM) sets a flag instead of raising
+    KeyboardInterrupt wherever the main thread is: raised inside distributed's sync() it
+    races that function's cancel callback, and the client's loop printed a NameError
+    traceback (test_resume_after_ctrl_c failed on it in CI). A second signal raises."""
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        before = signal.getsignal(sig)
+        with engine._stop_requests() as stop:
+            os.kill(os.getpid(), sig)
+            time.sleep(0.01)  # the handler runs between two bytecodes of this thread
+            assert stop.is_set()
+            with pytest.raises(KeyboardInterrupt):
+                os.kill(os.getpid(), sig)
+                time.sleep(0.01)
+        assert signal.getsignal(sig) is before
 
-    from distributed import Client, LocalCluster
-    from distributed.client import AllExit
 
-    async def orphan(exc: Exception) -> None:
-        async def raises() -> None:
-            raise exc
+def test_a_stop_request_keeps_the_finished_batches_and_cancels_the_rest(tmp_path):
+    """The engine looks at the flag between batches: set after the first stored batch, the
+    run ends interrupted, with whole batches stored and the rest not run."""
+    s = spec.loads(RESUME)
+    parts = []
+    real = engine._run_on
 
-        asyncio.ensure_future(raises())  # finished, never retrieved
-        await asyncio.sleep(0.05)
-        gc.collect()
+    def first_batch_then_stop(client, runner, batches, store_rows, result, stop):
+        def store_and_stop(pairs):
+            store_rows(pairs)
+            parts.append(len(pairs))
+            if len(parts) == 1:
+                os.kill(os.getpid(), signal.SIGINT)  # what Ctrl-C does
+        return real(client, runner, batches, store_and_stop, result, stop)
 
-    with LocalCluster(n_workers=0, processes=False, dashboard_address=None) as cluster, \
-            Client(cluster) as client, caplog.at_level(logging.ERROR, logger="asyncio"):
-        engine._quiet_orphaned_gathers(client)
-        client.sync(orphan, AllExit())
-        client.sync(orphan, ValueError("a real error"))
-    logged = [r.getMessage() + repr(r.exc_info) for r in caplog.records if r.name == "asyncio"]
-    assert not any("AllExit" in m for m in logged), logged
-    assert any("a real error" in m for m in logged), logged
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(engine, "_run_on", first_batch_then_stop)
+        res = engine.run(s, tmp_path / "out", workers=2, batch_size=3, progress=False,
+                         log=lambda m: None)
+    assert res.interrupted
+    assert 0 < res.ran < 120 and res.ran == sum(parts) == 3 * len(parts)
+    assert _parts_rows(tmp_path / "out") == res.ran
 
 
 def test_a_real_cluster_that_loses_a_worker_gives_every_case_once(tmp_path):

@@ -15,7 +15,8 @@
   workers on its own (:data:`SINGLE_TRIES` times) is stored with outcome ``error``. Every
   case ends up exactly once.
 - Ctrl-C (or SIGTERM in the command) cancels what is left and closes the cluster, keeping
-  every finished batch; the same command resumes.
+  every finished batch; the same command resumes. On Dask the signal is read between
+  batches (:func:`_stop_requests`); a second one interrupts at once.
 """
 
 from __future__ import annotations
@@ -41,6 +42,8 @@ MAX_BATCH = 25
 TASKS_PER_WORKER = 8
 #: Times a single case whose worker died is run again before it is stored as an error.
 SINGLE_TRIES = 3
+#: Seconds between two looks for finished batches (a Ctrl-C wakes the loop at once).
+POLL = 0.02
 #: Dask settings of the embedded cluster (and of this process with --scheduler): the cases
 #: are CPU-bound and each worker has one core, so Dask's own periodic work (the worker's
 #: statistical profiler every 10 ms, the event-loop tick watchdog every 20 ms, the memory
@@ -155,6 +158,33 @@ def _sigint_ignored() -> Iterator[None]:
         signal.signal(signal.SIGINT, old)
 
 
+@contextlib.contextmanager
+def _stop_requests() -> Iterator[threading.Event]:
+    """While the Dask phase runs, Ctrl-C (SIGINT, or the command's SIGTERM) sets the event
+    instead of raising KeyboardInterrupt wherever this thread is. A KeyboardInterrupt raised
+    inside distributed's ``sync()`` races that function's own cancel callback: a NameError
+    traceback from the client's loop (distributed 2026.11; test_resume_after_ctrl_c met it
+    in CI), or an orphaned gather's "Task exception was never retrieved". The engine looks
+    at the event between batches and stops there. A second signal raises as before, for a
+    user who does not want to wait for the batch in hand."""
+    stop = threading.Event()
+    if threading.current_thread() is not threading.main_thread():
+        yield stop
+        return
+
+    def request(signum: int, frame: Any) -> None:
+        if stop.is_set():
+            raise KeyboardInterrupt
+        stop.set()
+
+    old = {sig: signal.signal(sig, request) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield stop
+    finally:
+        for sig, handler in old.items():
+            signal.signal(sig, handler)
+
+
 def _batches(cases: Sequence[Case], size: int) -> List[List[Case]]:
     return [list(cases[i:i + size]) for i in range(0, len(cases), size)]
 
@@ -230,84 +260,57 @@ def _run_dask(spec: Spec, runner: str, scheduler: Optional[str], workers: Option
               t_start: float) -> RunResult:
     from dask.distributed import Client, LocalCluster
 
-    cluster = None
-    if scheduler is None:
-        n = workers or available_cores()
-        # The worker processes inherit an ignored SIGINT: Ctrl-C reaches the terminal's
-        # whole process group, and only this process should act on it (it then closes the
-        # cluster), not each worker with a traceback of its own.
-        with _sigint_ignored():
-            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                   dashboard_address=None, silence_logs=logging.ERROR)
-        client = Client(cluster)
-        where = f"an embedded LocalCluster of {n} worker processes"
-    else:
-        client = Client(scheduler, timeout="30s")
-        client.wait_for_workers(1, timeout=120)
-        where = f"the cluster at {scheduler}"
-    _quiet_orphaned_gathers(client)
-    try:
-        # every worker imports the runner and loads the library (or extracts and instantiates
-        # the FMUs in its pool) now: the cluster's start, paid once, not the first batch's
-        client.run(runners.warm, runner, spec.controllers)
-        result.startup = time.perf_counter() - t_start
-        result.workers = len(client.nthreads())
-        result.batch_size = batch_size or spec.batch_size or auto_batch_size(
-            len(pending), workers or result.workers)
-        batches = _batches(pending, result.batch_size)
-        result.batches = len(batches)
-        log(f"{spec.name}: {len(pending)} of {len(cases)} cases to run on {where} "
-            f"({result.workers} workers, {runner} runner, {len(batches)} batches of up to "
-            f"{result.batch_size})")
-        t0 = bar.t0 = time.perf_counter()
+    with _stop_requests() as stop:
+        cluster = None
+        if scheduler is None:
+            n = workers or available_cores()
+            # The worker processes inherit an ignored SIGINT: Ctrl-C reaches the terminal's
+            # whole process group, and only this process should act on it (it then closes
+            # the cluster), not each worker with a traceback of its own.
+            with _sigint_ignored():
+                cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                       dashboard_address=None, silence_logs=logging.ERROR)
+            client = Client(cluster)
+            where = f"an embedded LocalCluster of {n} worker processes"
+        else:
+            client = Client(scheduler, timeout="30s")
+            client.wait_for_workers(1, timeout=120)
+            where = f"the cluster at {scheduler}"
         try:
-            _run_on(client, runner, batches, store_rows, result)
-        except KeyboardInterrupt:
-            result.interrupted = True
-        result.wall = time.perf_counter() - t0
-        bar.close()
-    finally:
-        try:
-            client.close(timeout=10)
+            # every worker imports the runner and loads the library (or extracts and
+            # instantiates the FMUs in its pool) now: the cluster's start, paid once, not
+            # the first batch's
+            client.run(runners.warm, runner, spec.controllers)
+            result.startup = time.perf_counter() - t_start
+            result.workers = len(client.nthreads())
+            result.batch_size = batch_size or spec.batch_size or auto_batch_size(
+                len(pending), workers or result.workers)
+            batches = _batches(pending, result.batch_size)
+            result.batches = len(batches)
+            log(f"{spec.name}: {len(pending)} of {len(cases)} cases to run on {where} "
+                f"({result.workers} workers, {runner} runner, {len(batches)} batches of up "
+                f"to {result.batch_size})")
+            t0 = bar.t0 = time.perf_counter()
+            try:
+                result.interrupted = _run_on(client, runner, batches, store_rows, result, stop)
+            except KeyboardInterrupt:  # the second signal
+                result.interrupted = True
+            result.wall = time.perf_counter() - t0
+            bar.close()
         finally:
-            if cluster is not None:
-                cluster.close(timeout=10)
+            try:
+                client.close(timeout=10)
+            finally:
+                if cluster is not None:
+                    cluster.close(timeout=10)
     return result
-
-
-def _quiet_orphaned_gathers(client: Any) -> None:
-    """distributed's gather stops waiting early by raising its private ``AllExit``; a gather
-    that Ctrl-C left pending gets one when the client closes, and asyncio then prints its
-    traceback as "Task exception was never retrieved" (a race: test_resume_after_ctrl_c met
-    it in 2 of 6 runs of its file). Drop exactly those on the client's event loop; every
-    other exception goes to the handler the loop had (asyncio's default if none)."""
-    import asyncio
-
-    try:
-        from distributed.client import AllExit
-    except ImportError:  # a distributed without it: nothing to drop
-        return
-
-    def install() -> None:
-        loop = asyncio.get_running_loop()
-        previous = loop.get_exception_handler()
-
-        def handler(loop: Any, context: Dict[str, Any]) -> None:
-            if isinstance(context.get("exception"), AllExit):
-                return
-            if previous is not None:
-                previous(loop, context)
-            else:
-                loop.default_exception_handler(context)
-
-        loop.set_exception_handler(handler)
-
-    client.loop.add_callback(install)
 
 
 def _run_on(client: Any, runner: str, batches: Sequence[Sequence[Case]],
             store_rows: Callable[[Sequence[Tuple[str, Dict[str, Any]]]], None],
-            result: RunResult) -> None:
+            result: RunResult, stop: threading.Event) -> bool:
+    """Runs the batches until every one is stored, or until ``stop`` is set: then what is
+    left is cancelled, and the return is whether anything was."""
     from concurrent.futures import CancelledError
 
     from dask.distributed import as_completed
@@ -331,37 +334,43 @@ def _run_on(client: Any, runner: str, batches: Sequence[Sequence[Case]],
 
     queue = as_completed([submit(b, "batch") for b in batches])
     try:
-        for fut in queue:
-            batch = owner.pop(fut.key)
-            try:
-                # a batch whose worker died after it finished is "lost": result() waits
-                # for Dask to compute it again
-                pairs = fut.result()
-            except CancelledError:
-                queue.add(submit(batch, "again"))
-            except KilledWorker as exc:
-                # Dask blames every task a dying worker held, the queued ones too: a batch
-                # is split into single cases, to find the culprit; a single case is tried
-                # SINGLE_TRIES times before it is stored as the one that kills its workers
-                if len(batch) > 1:
-                    result.resplit += 1
-                    for c in batch:
-                        queue.add(submit([c], "single"))
-                else:
-                    tries[batch[0].case_id] = tries.get(batch[0].case_id, 0) + 1
-                    if tries[batch[0].case_id] < SINGLE_TRIES:
-                        queue.add(submit(batch, "single"))
+        while not queue.is_empty() and not stop.is_set():
+            ready = queue.next_batch(block=False)
+            if not ready:
+                stop.wait(POLL)
+            for fut in ready:
+                batch = owner.pop(fut.key)
+                try:
+                    # a batch whose worker died after it finished is "lost": result() waits
+                    # for Dask to compute it again
+                    pairs = fut.result()
+                except CancelledError:
+                    queue.add(submit(batch, "again"))
+                except KilledWorker as exc:
+                    # Dask blames every task a dying worker held, the queued ones too: a
+                    # batch is split into single cases, to find the culprit; a single case
+                    # is tried SINGLE_TRIES times before it is stored as the one that kills
+                    # its workers
+                    if len(batch) > 1:
+                        result.resplit += 1
+                        for c in batch:
+                            queue.add(submit([c], "single"))
                     else:
-                        failed(batch, f"the case killed its workers {SINGLE_TRIES} times: "
-                               f"{exc}")
-            except Exception as exc:  # run_batch does not raise for a case: a Dask error
-                failed(batch, f"{type(exc).__name__}: {exc}")
-            else:
-                store_rows(pairs)
-            finally:
-                fut.release()
-    except BaseException:
+                        tries[batch[0].case_id] = tries.get(batch[0].case_id, 0) + 1
+                        if tries[batch[0].case_id] < SINGLE_TRIES:
+                            queue.add(submit(batch, "single"))
+                        else:
+                            failed(batch, f"the case killed its workers {SINGLE_TRIES} "
+                                   f"times: {exc}")
+                except Exception as exc:  # run_batch does not raise for a case: Dask's
+                    failed(batch, f"{type(exc).__name__}: {exc}")
+                else:
+                    store_rows(pairs)
+                finally:
+                    fut.release()
+    finally:
+        unstored = queue.count()  # computing, or finished and not yet stored
         left = list(getattr(queue, "futures", ()))
         if left:
             client.cancel(left, force=True)
-        raise
+    return unstored > 0
