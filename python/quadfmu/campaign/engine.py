@@ -299,11 +299,21 @@ def _run_dask(spec: Spec, runner: str, scheduler: Optional[str], workers: Option
             bar.close()
         finally:
             try:
+                if cluster is not None:
+                    client.run(_quiet_teardown, on_error="ignore")
                 client.close(timeout=10)
             finally:
                 if cluster is not None:
                     cluster.close(timeout=10)
     return result
+
+
+def _quiet_teardown() -> None:
+    """Run on every embedded worker before the cluster closes, when every result is in: a
+    worker whose heartbeat is in flight as the scheduler goes away logs "Failed to
+    communicate with scheduler during heartbeat" with a traceback (about once in 20 closes
+    of the benchmark), which is not an error of the run."""
+    logging.getLogger("distributed").setLevel(logging.CRITICAL)
 
 
 def _run_on(client: Any, runner: str, batches: Sequence[Sequence[Case]],
