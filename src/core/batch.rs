@@ -92,15 +92,15 @@ fn run_lanes<const N: usize>(
 ) -> Option<[Result<Run, ParamError>; N]> {
     #[cfg(target_arch = "x86_64")]
     if crate::core::fastmath::avx2() {
-        // SAFETY: the CPU has AVX2 (`fastmath::avx2` checked it), the only feature the function is
-        // compiled for.
+        // SAFETY: the CPU has AVX2 and FMA (`fastmath::avx2` checked both), the only features the
+        // function is compiled for.
         return unsafe { run_lanes_avx2(cases, duration, h) };
     }
     run_lanes_generic(cases, duration, h)
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 fn run_lanes_avx2<const N: usize>(
     cases: &[BatchCase; N],
     duration: f64,

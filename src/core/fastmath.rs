@@ -26,9 +26,11 @@
 
 use std::ops::{Add, AddAssign, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
-/// Whether the AVX2 versions of the fast path run: the CPU has AVX2 and the environment does
-/// not set `QUADFMU_NO_AVX2` (read once; e.g. for valgrind, which does not decode every AVX
-/// instruction). The results are the same bits either way; only the speed differs.
+/// Whether the AVX2 versions of the fast path run: the CPU has AVX2 and FMA and the
+/// environment does not set `QUADFMU_NO_AVX2` (read once; e.g. for valgrind, which does not
+/// decode every AVX instruction). The results are the same bits either way (the polynomials'
+/// [`V::mul_add`] is one FMA instruction in these versions, glibc's correctly rounded `fma`
+/// in the others); only the speed differs.
 #[cfg(target_arch = "x86_64")]
 #[inline]
 pub fn avx2() -> bool {
@@ -38,6 +40,7 @@ pub fn avx2() -> bool {
         2 => true,
         _ => {
             let on = std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("fma")
                 && std::env::var_os("QUADFMU_NO_AVX2").is_none();
             AVX2.store(if on { 2 } else { 1 }, Relaxed);
             on
@@ -52,7 +55,9 @@ static AVX2: std::sync::atomic::AtomicU8 = std::sync::atomic::AtomicU8::new(0);
 /// the same bits.
 #[cfg(all(test, target_arch = "x86_64"))]
 pub(crate) fn force_avx2(on: bool) {
-    let on = on && std::arch::is_x86_feature_detected!("avx2");
+    let on = on
+        && std::arch::is_x86_feature_detected!("avx2")
+        && std::arch::is_x86_feature_detected!("fma");
     AVX2.store(if on { 2 } else { 1 }, std::sync::atomic::Ordering::Relaxed);
 }
 
@@ -228,6 +233,16 @@ impl<const N: usize> V<N> {
         let (a, b) = (self.bits(), s.bits());
         V::from_bits(std::array::from_fn(|i| (a[i] & !SIGN) | (b[i] & SIGN)))
     }
+    /// `self·b + c` rounded once (`f64::mul_add` lane by lane: one FMA instruction where the
+    /// caller is compiled with FMA, glibc's correctly rounded `fma` otherwise: the same bits).
+    #[inline(always)]
+    pub fn mul_add(self, b: V<N>, c: V<N>) -> Self {
+        let mut r = [0.0; N];
+        for i in 0..N {
+            r[i] = self.0[i].mul_add(b.0[i], c.0[i]);
+        }
+        V(r)
+    }
     #[inline(always)]
     pub fn sqrt(self) -> Self {
         self.map(f64::sqrt)
@@ -312,26 +327,26 @@ fn pow2<const N: usize>(m: V<N>) -> V<N> {
 /// for K = 4, 5, 10, 12 so that every term stays in registers.
 #[inline(always)]
 fn estrin<const N: usize, const K: usize>(x: V<N>, c: &[f64; K]) -> V<N> {
-    let p = |i: usize| V::splat(c[i]) + x * c[i + 1];
+    let p = |i: usize| x.mul_add(V::splat(c[i + 1]), V::splat(c[i]));
     let x2 = x * x;
     match K {
-        4 => p(0) + p(2) * x2,
+        4 => p(2).mul_add(x2, p(0)),
         5 => {
             let x4 = x2 * x2;
-            (p(0) + p(2) * x2) + V::splat(c[4]) * x4
+            x4.mul_add(V::splat(c[4]), p(2).mul_add(x2, p(0)))
         }
         10 => {
             let (x4, x8) = (x2 * x2, (x2 * x2) * (x2 * x2));
-            let q0 = p(0) + p(2) * x2;
-            let q1 = p(4) + p(6) * x2;
-            (q0 + q1 * x4) + p(8) * x8
+            let q0 = p(2).mul_add(x2, p(0));
+            let q1 = p(6).mul_add(x2, p(4));
+            p(8).mul_add(x8, q1.mul_add(x4, q0))
         }
         12 => {
             let (x4, x8) = (x2 * x2, (x2 * x2) * (x2 * x2));
-            let q0 = p(0) + p(2) * x2;
-            let q1 = p(4) + p(6) * x2;
-            let q2 = p(8) + p(10) * x2;
-            (q0 + q1 * x4) + q2 * x8
+            let q0 = p(2).mul_add(x2, p(0));
+            let q1 = p(6).mul_add(x2, p(4));
+            let q2 = p(10).mul_add(x2, p(8));
+            q2.mul_add(x8, q1.mul_add(x4, q0))
         }
         _ => unreachable!("no Estrin scheme written for {K} terms"),
     }

@@ -406,11 +406,19 @@ impl<const N: usize> AttitudeAnchor<N> {
     /// lane are near it, by libm otherwise. A case's bits never depend on the other lanes.
     #[inline(always)]
     fn sin_cos(&self, x: [V<N>; 3]) -> ([V<N>; 3], [V<N>; 3]) {
-        let d: [V<N>; 3] = std::array::from_fn(|j| x[j] - self.att[j]);
+        // loops, not `std::array::from_fn` closures: LLVM left those out of line, compiled
+        // without the caller's AVX2 and FMA, and `V::mul_add` became glibc's `fma` (the
+        // batched run 2.2× slower)
+        let mut d = x;
+        for j in 0..3 {
+            d[j] = x[j] - self.att[j];
+        }
         let lim = V::splat(fastmath::NEAR);
         let near = d[0].abs().le(lim) & d[1].abs().le(lim) & d[2].abs().le(lim);
-        let anchored: [(V<N>, V<N>); 3] =
-            std::array::from_fn(|j| fastmath::sin_cos_near(self.sin[j], self.cos[j], d[j]));
+        let mut anchored = [(d[0], d[0]); 3];
+        for j in 0..3 {
+            anchored[j] = fastmath::sin_cos_near(self.sin[j], self.cos[j], d[j]);
+        }
         if near.all() {
             return (anchored.map(|a| a.0), anchored.map(|a| a.1));
         }
@@ -542,15 +550,15 @@ fn advance_one(
 ) -> (QuadState, f64) {
     #[cfg(target_arch = "x86_64")]
     if crate::core::fastmath::avx2() {
-        // SAFETY: the CPU has AVX2 (`fastmath::avx2` checked it), the only feature the function is
-        // compiled for.
+        // SAFETY: the CPU has AVX2 and FMA (`fastmath::avx2` checked both), the only features the
+        // function is compiled for.
         return unsafe { advance_one_avx2(held, dist, t, h, n, s) };
     }
     advance_rows(held, dist, t, h, n, s)
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 fn advance_one_avx2(
     held: &HeldLanes<1>,
     dist: &DisturbanceLanes<1>,

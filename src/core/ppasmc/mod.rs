@@ -838,15 +838,15 @@ impl Ppasmc {
     fn front_fast(&self, t: f64, x: &QuadState, r: &ReferenceSample) -> FrontOut {
         #[cfg(target_arch = "x86_64")]
         if crate::core::fastmath::avx2() {
-            // SAFETY: the CPU has AVX2 (`fastmath::avx2` checked it), the only feature the function
-            // is compiled for.
+            // SAFETY: the CPU has AVX2 and FMA (`fastmath::avx2` checked both), the only
+            // features the function is compiled for.
             return unsafe { self.front_avx2(t, x, r) };
         }
         self.front_lanes(t, x, r)
     }
 
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     fn front_avx2(&self, t: f64, x: &QuadState, r: &ReferenceSample) -> FrontOut {
         self.front_lanes(t, x, r)
     }
