@@ -13,12 +13,13 @@ export CARGO_TARGET_DIR
 ## The paper's scenarios through the FMUs with fmpy (`quadfmu paper`: Tables 1-2, convergence,
 ## printed limits, out/metrics.json, figures out/fig*.png), cross-checked number by number
 ## against the native run in out/native; then Tables 1-2 under rule N (docs/baselines.md) at
-## the points of the tuning campaign (campaigns/tuning.toml, run or resumed into
+## the points of the tuning campaign (campaigns/tuning.toml, run afresh into
 ## out/campaigns/tuning), out/rule-n.txt; then the masters table, out/masters.md.
 paper: fmus lib venv
 	mkdir -p out/native
 	@echo "+ native run: cargo run --release --bin paper -- out/native (log: out/native/paper.log)"
 	cargo run --release --bin paper -- out/native > out/native/paper.log
+	rm -rf out/campaigns/tuning
 	$(VENV)/bin/quadfmu campaign campaigns/tuning.toml --out out/campaigns/tuning
 	$(VENV)/bin/quadfmu paper out --native out/native/metrics.json --tuning out/campaigns/tuning
 
@@ -76,14 +77,17 @@ bench: fmus test-fmus lib venv
 ## The shipped robustness campaign (campaigns/default.toml: 1,998 cases, native runner) on an
 ## embedded Dask LocalCluster sized to the machine: the Parquet dataset in
 ## out/campaigns/default, its report in docs/robustness.md (figures in docs/robustness/).
-## A rerun resumes (skips the stored cases); remove out/campaigns/default to start over.
+## The folder is made afresh: a campaign folder refuses a rerun by another build (a rebuilt
+## library), so that its rows never mix two builds. (`quadfmu campaign` itself resumes.)
 campaign: lib venv
+	rm -rf out/campaigns/default
 	time $(VENV)/bin/quadfmu campaign campaigns/default.toml --out out/campaigns/default
 	$(VENV)/bin/quadfmu campaign report out/campaigns/default --out docs/robustness.md
 
 ## The tuning sweep of rule N (docs/baselines.md) as a campaign (campaigns/tuning.toml), then
 ## its analysis: the section "Rule N applied" of docs/baselines.md and its Pareto fronts.
 tuning: lib venv
+	rm -rf out/campaigns/tuning
 	time $(VENV)/bin/quadfmu campaign campaigns/tuning.toml --out out/campaigns/tuning
 	$(VENV)/bin/quadfmu campaign tuning out/campaigns/tuning --doc docs/baselines.md
 

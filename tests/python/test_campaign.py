@@ -327,6 +327,34 @@ def test_a_row_is_written_once(tmp_path, tiny):
         store.Store(tmp_path / "s", other, spec.expand(other))
 
 
+def test_a_folder_refuses_a_rerun_by_another_build(tmp_path, tiny, monkeypatch):
+    """A rerun after a rebuild (another library or FMU files, or the other runner) would
+    mix rows of two builds in one folder and report the old rows as current: refused before
+    anything runs, naming both builds; the same build resumes; a folder without rows takes
+    the new build."""
+    s = tiny["spec"]
+    cases = spec.expand(s)
+    built = runners.build_id("native")
+    assert built.startswith("native ") and built == runners.build_id("native")
+    assert runners.build_id("fmu", s.controllers) != built
+    st = store.Store(tmp_path / "s", s, cases, build=built)
+    assert st.write([dict(r) for r in tiny["rows"][:2]]) == 2
+    assert json.loads((tmp_path / "s" / "campaign.json").read_text())["build"] == built
+    store.Store(tmp_path / "s", s, cases, build=built)  # the same build: resumes
+    with pytest.raises(store.StoreError, match="another build") as err:
+        store.Store(tmp_path / "s", s, cases, build="native 0123456789abcdef")
+    assert built in str(err.value) and "native 0123456789abcdef" in str(err.value)
+    # through the engine: the rebuilt library is refused before any case runs
+    monkeypatch.setattr(runners, "build_id", lambda name, controllers=(): f"{name} rebuilt")
+    with pytest.raises(store.StoreError, match="another build"):
+        engine.run(s, tmp_path / "s", workers=0, progress=False, log=lambda m: None)
+    assert len(store.done_ids(tmp_path / "s")) == 2
+    # a folder that holds no rows yet takes the build of its first run
+    store.Store(tmp_path / "empty", s, cases, build="native a")
+    store.Store(tmp_path / "empty", s, cases, build="native b")
+    assert json.loads((tmp_path / "empty" / "campaign.json").read_text())["build"] == "native b"
+
+
 # ----------------------------------------------------------------------------------------
 # Dask: determinism, resume, a real cluster that loses a worker
 

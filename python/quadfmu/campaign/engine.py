@@ -201,7 +201,7 @@ def run(spec: Spec, out: Path, *, scheduler: Optional[str] = None,
     runner = runner or spec.runner
     if runner not in ("native", "fmu"):
         raise ValueError(f"unknown runner {runner!r}")
-    store = Store(Path(out), spec, cases)
+    store = Store(Path(out), spec, cases, build=runners.build_id(runner, spec.controllers))
     pending = [c for c in cases if c.case_id not in store.done]
     result = RunResult(out=Path(out), total=len(cases), skipped=len(cases) - len(pending))
     if not pending:

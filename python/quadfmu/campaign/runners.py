@@ -20,6 +20,7 @@ import math
 import os
 import signal
 import time
+from pathlib import Path
 from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 #: The channels of ``time_saturated``, the axes of the tables.
@@ -79,6 +80,30 @@ def warm(name: str, controllers: Sequence[Any] = ()) -> int:
         for identifier in (HELIX, *dict.fromkeys(c.fmu for c in controllers), PLANT):
             _STATE["fmu_pool"].instance(identifier)
     return os.getpid()
+
+
+def build_id(name: str, controllers: Sequence[Any] = ()) -> str:
+    """What runner ``name`` runs, in this process: the SHA-256 of the library file (native)
+    or of the FMU files the cases of ``controllers`` (a spec's) use (fmu). A campaign folder
+    records it, so that a rerun after a rebuild does not mix rows of two builds."""
+    import hashlib
+
+    from .. import locate
+
+    if name == "native":
+        files = [locate.library()]
+    elif name == "fmu":
+        from ..masters import HELIX, PLANT
+
+        folder = locate.fmu_dir()
+        files = [locate.fmu(i, folder)
+                 for i in (HELIX, *dict.fromkeys(c.fmu for c in controllers), PLANT)]
+    else:
+        raise ValueError(f"unknown runner {name!r} (native, fmu)")
+    h = hashlib.sha256()
+    for f in files:
+        h.update(Path(f).read_bytes())
+    return f"{name} {h.hexdigest()[:16]}"
 
 
 def _num(v: Any) -> Optional[float]:

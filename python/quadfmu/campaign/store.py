@@ -2,7 +2,7 @@
 
 Layout of a campaign folder::
 
-    DIR/campaign.json     name, number of cases, the campaign key, the columns
+    DIR/campaign.json     name, number of cases, the campaign key, the build, the columns
     DIR/spec.toml         the spec it was run with
     DIR/cases/part-*.parquet   one file per finished batch (written whole, then renamed)
 
@@ -11,7 +11,10 @@ A row holds every parameter of its case (columns ``plant.m``, ``controller.U1_ma
 (``dim.NAME``), where it comes from (controller, fmu, cell, sample, seed), the runner, the
 outcome and the metrics (:data:`quadfmu.campaign.runners.METRIC_COLUMNS`) and its wall time.
 Rows are keyed by ``case_id``, the SHA-256 of the case's parameter set: a rerun skips the
-cases already stored, and a row is written once even if its batch ran twice.
+cases already stored, and a row is written once even if its batch ran twice. The folder
+records the build that ran its cases (:func:`quadfmu.campaign.runners.build_id`): a rerun
+with another build (a rebuilt library or FMUs, or the other runner) is refused, so that one
+folder never mixes rows of two builds.
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ import json
 import os
 import time
 from pathlib import Path
-from typing import Any, Dict, Iterable, List, Mapping, Sequence, Set, Tuple
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Set, Tuple
 
 import pyarrow as pa
 import pyarrow.parquet as pq
@@ -109,7 +112,8 @@ def row_of(spec: Spec, case: Case, runner: str, metrics: Mapping[str, Any]) -> D
 class Store:
     """A campaign folder, opened for one campaign (its cases)."""
 
-    def __init__(self, root: Path, spec: Spec, cases: Sequence[Case]):
+    def __init__(self, root: Path, spec: Spec, cases: Sequence[Case],
+                 build: Optional[str] = None):
         self.root = Path(root)
         self.parts = self.root / "cases"
         self.spec = spec
@@ -117,6 +121,7 @@ class Store:
         self.schema = schema_of(self.columns)
         self.key = campaign_key(cases)
         meta_path = self.root / "campaign.json"
+        self.done: Set[str] = set(done_ids(self.root))
         if meta_path.is_file():
             meta = json.loads(meta_path.read_text())
             if meta.get("key") != self.key:
@@ -125,15 +130,19 @@ class Store:
                     f"{meta.get('cases')} cases, key {meta.get('key')}; this spec gives "
                     f"{len(cases)} cases, key {self.key}): give another output folder, or "
                     "remove that one")
+            if build is not None and meta.get("build") != build and self.done:
+                raise StoreError(
+                    f"{self.root} holds cases run by another build ({meta.get('build')}; this "
+                    f"run: {build}): rows of two builds would be mixed. Give another output "
+                    "folder, or remove that one to run every case with this build")
         self.parts.mkdir(parents=True, exist_ok=True)
-        if not meta_path.is_file():
+        if not meta_path.is_file() or not self.done:
             _write_text(meta_path, json.dumps({
-                "name": spec.name, "cases": len(cases), "key": self.key,
+                "name": spec.name, "cases": len(cases), "key": self.key, "build": build,
                 "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
                 "columns": [list(c) for c in self.columns]}, indent=1) + "\n")
         if spec.text:
             _write_text(self.root / "spec.toml", spec.text)
-        self.done: Set[str] = set(done_ids(self.root))
         self._seq = 1 + max((int(p.name.split("-")[1]) for p in self._files()), default=0)
 
     def _files(self) -> List[Path]:
