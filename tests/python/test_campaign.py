@@ -355,6 +355,28 @@ def test_a_folder_refuses_a_rerun_by_another_build(tmp_path, tiny, monkeypatch):
     assert json.loads((tmp_path / "empty" / "campaign.json").read_text())["build"] == "native b"
 
 
+def test_workers_of_another_build_are_refused_before_any_case_runs(tmp_path, monkeypatch):
+    """With --scheduler the workers may run another build than the command (another
+    machine's library): their rows would be mixed into a folder that records the command's
+    build. The engine asks every worker for its build first."""
+    import threading
+
+    from distributed import LocalCluster
+
+    def build_id(name: str, controllers: Any = ()) -> str:  # the workers: other threads
+        main = threading.current_thread() is threading.main_thread()
+        return f"{name} {'command' if main else 'worker'}"
+
+    monkeypatch.setattr(runners, "build_id", build_id)
+    s = spec.loads(TINY)
+    with LocalCluster(n_workers=1, processes=False, dashboard_address=None) as cluster:
+        with pytest.raises(store.StoreError, match=r"1 worker\(s\) run another build .*"
+                                                    r"native worker"):
+            engine.run(s, tmp_path / "out", scheduler=cluster.scheduler_address,
+                       progress=False, log=lambda m: None)
+    assert store.done_ids(tmp_path / "out") == []
+
+
 # ----------------------------------------------------------------------------------------
 # Dask: determinism, resume, a real cluster that loses a worker
 

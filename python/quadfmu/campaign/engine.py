@@ -35,7 +35,7 @@ from typing import Any, Callable, Dict, Iterator, List, Optional, Sequence, Text
 
 from . import runners
 from .spec import Case, Spec, expand
-from .store import Store, row_of
+from .store import Store, StoreError, row_of
 
 #: Most cases in one task, and the fewest tasks per worker the automatic size aims at.
 MAX_BATCH = 25
@@ -250,14 +250,14 @@ def run(spec: Spec, out: Path, *, scheduler: Optional[str] = None,
 
     with dask.config.set(QUIET):
         return _run_dask(spec, runner, scheduler, workers, batch_size, bar, log, cases,
-                         pending, result, store_rows, t_start)
+                         pending, result, store_rows, t_start, store.build)
 
 
 def _run_dask(spec: Spec, runner: str, scheduler: Optional[str], workers: Optional[int],
               batch_size: Optional[int], bar: Progress, log: Callable[[str], None],
               cases: Sequence[Case], pending: Sequence[Case], result: RunResult,
               store_rows: Callable[[Sequence[Tuple[str, Dict[str, Any]]]], None],
-              t_start: float) -> RunResult:
+              t_start: float, build: Optional[str]) -> RunResult:
     from dask.distributed import Client, LocalCluster
 
     with _stop_requests() as stop:
@@ -281,6 +281,15 @@ def _run_dask(spec: Spec, runner: str, scheduler: Optional[str], workers: Option
             # instantiates the FMUs in its pool) now: the cluster's start, paid once, not
             # the first batch's
             client.run(runners.warm, runner, spec.controllers)
+            # workers of another machine may hold another build than this process, whose
+            # build the folder records: their rows would be mixed in
+            other = {w: b for w, b in client.run(runners.build_id, runner,
+                                                 spec.controllers).items() if b != build}
+            if other:
+                raise StoreError(
+                    f"{len(other)} worker(s) run another build than this process ({build}): "
+                    + "; ".join(f"{w}: {b}" for w, b in sorted(other.items()))
+                    + ". Give every worker the same library and FMUs")
             result.startup = time.perf_counter() - t_start
             result.workers = len(client.nthreads())
             result.batch_size = batch_size or spec.batch_size or auto_batch_size(

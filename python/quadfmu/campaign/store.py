@@ -120,6 +120,7 @@ class Store:
         self.columns = columns_of(spec, cases)
         self.schema = schema_of(self.columns)
         self.key = campaign_key(cases)
+        self.build = build
         meta_path = self.root / "campaign.json"
         self.done: Set[str] = set(done_ids(self.root))
         if meta_path.is_file():
