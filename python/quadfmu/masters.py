@@ -39,6 +39,7 @@ whether the vehicle stayed in control (the plant's ``loss_of_control`` outputs a
 from __future__ import annotations
 
 import atexit
+import hashlib
 import math
 import re
 import shutil
@@ -206,6 +207,7 @@ class _Extracted:
     path: Path
     md: Any
     unzipdir: str
+    sha256: str  # of the .fmu file as it was extracted
 
 
 class FmuPool:
@@ -245,7 +247,8 @@ class FmuPool:
         if e is None:
             folder = self.dist if self.dist is not None else locate.fmu_dir()
             path = locate.fmu(identifier, folder)
-            e = _Extracted(path, read_model_description(str(path)), extract(str(path)))
+            sha = hashlib.sha256(Path(path).read_bytes()).hexdigest()
+            e = _Extracted(path, read_model_description(str(path)), extract(str(path)), sha)
             self._extracted[identifier] = e
         return e
 

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import ctypes
 import enum
+import hashlib
 import json
 import math
 from ctypes import POINTER, c_char_p, c_double, c_int, c_size_t
@@ -73,14 +74,24 @@ _SIGNATURES: Dict[str, Tuple[list, Any]] = {
 }
 
 _LIB: Optional[ctypes.CDLL] = None
+_LIB_SHA256: Optional[str] = None
 
 
 def library() -> ctypes.CDLL:
     """The loaded library (found by :func:`quadfmu.locate.library`, loaded once)."""
-    global _LIB
+    global _LIB, _LIB_SHA256
     if _LIB is None:
-        _LIB = load(locate.library())
+        path = locate.library()
+        sha = hashlib.sha256(path.read_bytes()).hexdigest()
+        _LIB, _LIB_SHA256 = load(path), sha
     return _LIB
+
+
+def build() -> str:
+    """The SHA-256 of the library file as :func:`library` loaded it (loads it if not yet)."""
+    library()
+    assert _LIB_SHA256 is not None
+    return _LIB_SHA256
 
 
 def load(path: Path) -> ctypes.CDLL:

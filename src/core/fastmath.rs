@@ -1,10 +1,13 @@
 //! Lane-wise arithmetic and the transcendental functions of the fast path (issue 13).
 //!
 //! [`V<N>`] is `N` doubles handled lane by lane: every operation is the same IEEE operation on
-//! each lane, with no fused multiply-add and nothing across lanes, so lane `k` of a result is
-//! bit for bit what the same code computes on that lane alone (`V<1>`). LLVM packs the lanes
-//! into SSE2 registers (two per `xmm`) on the baseline x86-64 target; the FMUs, the C API and
-//! the native runner compute the same numbers whatever the width or the CPU.
+//! each lane (the polynomials' fused multiply-add, [`V::mul_add`], rounded once on every
+//! path), with nothing across lanes, so lane `k` of a result is bit for bit what the same code
+//! computes on that lane alone (`V<1>`). LLVM packs the lanes into SSE2 registers (two per
+//! `xmm`) on the baseline x86-64 target, where `mul_add` is a call of the platform's `fma`,
+//! and into AVX2 registers with FMA instructions in the versions chosen at run time
+//! ([`avx2`]); the FMUs, the C API and the native runner compute the same numbers whatever
+//! the width or the CPU.
 //!
 //! The functions are plain polynomials (no tables, no branches: special values by selects):
 //!
@@ -29,8 +32,9 @@ use std::ops::{Add, AddAssign, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 /// Whether the AVX2 versions of the fast path run: the CPU has AVX2 and FMA and the
 /// environment does not set `QUADFMU_NO_AVX2` (read once; e.g. for valgrind, which does not
 /// decode every AVX instruction). The results are the same bits either way (the polynomials'
-/// [`V::mul_add`] is one FMA instruction in these versions, glibc's correctly rounded `fma`
-/// in the others); only the speed differs.
+/// [`V::mul_add`] is one FMA instruction in these versions, a call of the `fma` function in
+/// the others: correctly rounded on Linux, where the test compares them; the win64 DLLs'
+/// fallback is not tested); only the speed differs.
 #[cfg(target_arch = "x86_64")]
 #[inline]
 pub fn avx2() -> bool {
@@ -234,7 +238,7 @@ impl<const N: usize> V<N> {
         V::from_bits(std::array::from_fn(|i| (a[i] & !SIGN) | (b[i] & SIGN)))
     }
     /// `self·b + c` rounded once (`f64::mul_add` lane by lane: one FMA instruction where the
-    /// caller is compiled with FMA, glibc's correctly rounded `fma` otherwise: the same bits).
+    /// caller is compiled with FMA, a call of the correctly rounded `fma` otherwise).
     #[inline(always)]
     pub fn mul_add(self, b: V<N>, c: V<N>) -> Self {
         let mut r = [0.0; N];

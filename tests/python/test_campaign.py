@@ -331,18 +331,19 @@ def test_a_folder_refuses_a_rerun_by_another_build(tmp_path, tiny, monkeypatch):
     """A rerun after a rebuild (another library or FMU files, or the other runner) would
     mix rows of two builds in one folder and report the old rows as current: refused before
     anything runs, naming both builds; the same build resumes; a folder without rows takes
-    the new build."""
+    the new build; one whose rows have no recorded build (older) is refused too."""
     s = tiny["spec"]
     cases = spec.expand(s)
     built = runners.build_id("native")
     assert built.startswith("native ") and built == runners.build_id("native")
     assert runners.build_id("fmu", s.controllers) != built
-    st = store.Store(tmp_path / "s", s, cases, build=built)
+    st = store.Store(tmp_path / "s", s, cases)
+    st.claim(built)
     assert st.write([dict(r) for r in tiny["rows"][:2]]) == 2
     assert json.loads((tmp_path / "s" / "campaign.json").read_text())["build"] == built
-    store.Store(tmp_path / "s", s, cases, build=built)  # the same build: resumes
+    store.Store(tmp_path / "s", s, cases).claim(built)  # the same build: resumes
     with pytest.raises(store.StoreError, match="another build") as err:
-        store.Store(tmp_path / "s", s, cases, build="native 0123456789abcdef")
+        store.Store(tmp_path / "s", s, cases).claim("native 0123456789abcdef")
     assert built in str(err.value) and "native 0123456789abcdef" in str(err.value)
     # through the engine: the rebuilt library is refused before any case runs
     monkeypatch.setattr(runners, "build_id", lambda name, controllers=(): f"{name} rebuilt")
@@ -350,15 +351,20 @@ def test_a_folder_refuses_a_rerun_by_another_build(tmp_path, tiny, monkeypatch):
         engine.run(s, tmp_path / "s", workers=0, progress=False, log=lambda m: None)
     assert len(store.done_ids(tmp_path / "s")) == 2
     # a folder that holds no rows yet takes the build of its first run
-    store.Store(tmp_path / "empty", s, cases, build="native a")
-    store.Store(tmp_path / "empty", s, cases, build="native b")
+    store.Store(tmp_path / "empty", s, cases).claim("native a")
+    store.Store(tmp_path / "empty", s, cases).claim("native b")
     assert json.loads((tmp_path / "empty" / "campaign.json").read_text())["build"] == "native b"
+    # rows without a recorded build
+    old = store.Store(tmp_path / "old", s, cases)
+    old.write([dict(tiny["rows"][0])])
+    with pytest.raises(store.StoreError, match="a build it did not record"):
+        store.Store(tmp_path / "old", s, cases).claim(built)
 
 
-def test_workers_of_another_build_are_refused_before_any_case_runs(tmp_path, monkeypatch):
-    """With --scheduler the workers may run another build than the command (another
-    machine's library): their rows would be mixed into a folder that records the command's
-    build. The engine asks every worker for its build first."""
+def test_the_folder_records_the_build_the_workers_run(tmp_path, tiny, monkeypatch):
+    """On a cluster the rows come from the workers, which with --scheduler may run another
+    machine's build (and the command needs none): the folder records theirs, all of one
+    build, and a folder of another build is refused before any case runs."""
     import threading
 
     from distributed import LocalCluster
@@ -368,13 +374,24 @@ def test_workers_of_another_build_are_refused_before_any_case_runs(tmp_path, mon
         return f"{name} {'command' if main else 'worker'}"
 
     monkeypatch.setattr(runners, "build_id", build_id)
-    s = spec.loads(TINY)
+    s = tiny["spec"]
+    cases = spec.expand(s)
+    st = store.Store(tmp_path / "out", s, cases)
+    st.claim("native command")
+    st.write([dict(tiny["rows"][0])])
     with LocalCluster(n_workers=1, processes=False, dashboard_address=None) as cluster:
-        with pytest.raises(store.StoreError, match=r"1 worker\(s\) run another build .*"
-                                                    r"native worker"):
+        with pytest.raises(store.StoreError, match=r"another build \(native command\); "
+                                                    r"this run: native worker"):
             engine.run(s, tmp_path / "out", scheduler=cluster.scheduler_address,
                        progress=False, log=lambda m: None)
-    assert store.done_ids(tmp_path / "out") == []
+        assert len(store.done_ids(tmp_path / "out")) == 1
+        res = engine.run(s, tmp_path / "fresh", scheduler=cluster.scheduler_address,
+                         progress=False, log=lambda m: None)
+    assert res.ran == len(cases)
+    assert json.loads((tmp_path / "fresh" / "campaign.json").read_text())["build"] == \
+        "native worker"
+    with pytest.raises(store.StoreError, match="different builds.*tcp://b: native old"):
+        engine._common_build({"tcp://a": "native new", "tcp://b": "native old"})
 
 
 # ----------------------------------------------------------------------------------------
@@ -476,8 +493,8 @@ def test_a_signal_in_the_dask_phase_is_a_request_to_stop_between_batches():
         before = signal.getsignal(sig)
         with engine._stop_requests() as stop:
             os.kill(os.getpid(), sig)
-            time.sleep(0.01)  # the handler runs between two bytecodes of this thread
-            assert stop.is_set()
+            time.sleep(0.01)  # (the handler has run: at the next bytecode of this thread)
+            assert stop.requested
             with pytest.raises(KeyboardInterrupt):
                 os.kill(os.getpid(), sig)
                 time.sleep(0.01)
@@ -486,8 +503,9 @@ def test_a_signal_in_the_dask_phase_is_a_request_to_stop_between_batches():
 
 def test_a_stop_request_keeps_the_finished_batches_and_cancels_the_rest(tmp_path):
     """The engine looks at the flag between batches: set after the first stored batch, the
-    run ends interrupted, with whole batches stored and the rest not run."""
-    s = spec.loads(RESUME)
+    run ends interrupted, with whole batches stored and the rest not run (10-s cases: the
+    40 batches take ~1 s on two workers, far more than the loop's 20-ms look)."""
+    s = spec.loads(RESUME.replace("duration = 2.0", "duration = 10.0"))
     parts = []
     real = engine._run_on
 

@@ -42,7 +42,7 @@ MAX_BATCH = 25
 TASKS_PER_WORKER = 8
 #: Times a single case whose worker died is run again before it is stored as an error.
 SINGLE_TRIES = 3
-#: Seconds between two looks for finished batches (a Ctrl-C wakes the loop at once).
+#: Seconds between two looks for finished batches (and at a stop request).
 POLL = 0.02
 #: Dask settings of the embedded cluster (and of this process with --scheduler): the cases
 #: are CPU-bound and each worker has one core, so Dask's own periodic work (the worker's
@@ -158,24 +158,31 @@ def _sigint_ignored() -> Iterator[None]:
         signal.signal(signal.SIGINT, old)
 
 
+class _Stop:
+    """Whether a stop was requested (a plain flag: a signal handler must not take a lock that
+    the thread it interrupts may hold, as ``threading.Event.set`` would)."""
+
+    requested = False
+
+
 @contextlib.contextmanager
-def _stop_requests() -> Iterator[threading.Event]:
-    """While the Dask phase runs, Ctrl-C (SIGINT, or the command's SIGTERM) sets the event
+def _stop_requests() -> Iterator[_Stop]:
+    """While the Dask phase runs, Ctrl-C (SIGINT, or the command's SIGTERM) sets the flag
     instead of raising KeyboardInterrupt wherever this thread is. A KeyboardInterrupt raised
     inside distributed's ``sync()`` races that function's own cancel callback: a NameError
     traceback from the client's loop (distributed 2026.11; test_resume_after_ctrl_c met it
-    in CI), or an orphaned gather's "Task exception was never retrieved". The engine looks
-    at the event between batches and stops there. A second signal raises as before, for a
-    user who does not want to wait for the batch in hand."""
-    stop = threading.Event()
+    in CI), or an orphaned gather's "Task exception was never retrieved". The engine reads
+    the flag between batches and stops there, storing what has finished. A second signal
+    raises as before, for a user who does not want to wait for the batch in hand."""
+    stop = _Stop()
     if threading.current_thread() is not threading.main_thread():
         yield stop
         return
 
     def request(signum: int, frame: Any) -> None:
-        if stop.is_set():
+        if stop.requested:
             raise KeyboardInterrupt
-        stop.set()
+        stop.requested = True
 
     old = {sig: signal.signal(sig, request) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
@@ -201,7 +208,7 @@ def run(spec: Spec, out: Path, *, scheduler: Optional[str] = None,
     runner = runner or spec.runner
     if runner not in ("native", "fmu"):
         raise ValueError(f"unknown runner {runner!r}")
-    store = Store(Path(out), spec, cases, build=runners.build_id(runner, spec.controllers))
+    store = Store(Path(out), spec, cases)
     pending = [c for c in cases if c.case_id not in store.done]
     result = RunResult(out=Path(out), total=len(cases), skipped=len(cases) - len(pending))
     if not pending:
@@ -224,6 +231,7 @@ def run(spec: Spec, out: Path, *, scheduler: Optional[str] = None,
     t_start = time.perf_counter()
     if workers == 0:
         runners.warm(runner, spec.controllers)
+        store.claim(runners.build_id(runner, spec.controllers))
         result.workers = 1
         result.batch_size = batch_size or spec.batch_size or auto_batch_size(len(pending), 1)
         batches = _batches(pending, result.batch_size)
@@ -250,14 +258,14 @@ def run(spec: Spec, out: Path, *, scheduler: Optional[str] = None,
 
     with dask.config.set(QUIET):
         return _run_dask(spec, runner, scheduler, workers, batch_size, bar, log, cases,
-                         pending, result, store_rows, t_start, store.build)
+                         pending, result, store_rows, t_start, store)
 
 
 def _run_dask(spec: Spec, runner: str, scheduler: Optional[str], workers: Optional[int],
               batch_size: Optional[int], bar: Progress, log: Callable[[str], None],
               cases: Sequence[Case], pending: Sequence[Case], result: RunResult,
               store_rows: Callable[[Sequence[Tuple[str, Dict[str, Any]]]], None],
-              t_start: float, build: Optional[str]) -> RunResult:
+              t_start: float, store: Store) -> RunResult:
     from dask.distributed import Client, LocalCluster
 
     with _stop_requests() as stop:
@@ -281,15 +289,9 @@ def _run_dask(spec: Spec, runner: str, scheduler: Optional[str], workers: Option
             # instantiates the FMUs in its pool) now: the cluster's start, paid once, not
             # the first batch's
             client.run(runners.warm, runner, spec.controllers)
-            # workers of another machine may hold another build than this process, whose
-            # build the folder records: their rows would be mixed in
-            other = {w: b for w, b in client.run(runners.build_id, runner,
-                                                 spec.controllers).items() if b != build}
-            if other:
-                raise StoreError(
-                    f"{len(other)} worker(s) run another build than this process ({build}): "
-                    + "; ".join(f"{w}: {b}" for w, b in sorted(other.items()))
-                    + ". Give every worker the same library and FMUs")
+            # the folder records the build the workers run (all the same one: with
+            # --scheduler they may be other machines', and this process needs none)
+            store.claim(_common_build(client.run(runners.build_id, runner, spec.controllers)))
             result.startup = time.perf_counter() - t_start
             result.workers = len(client.nthreads())
             result.batch_size = batch_size or spec.batch_size or auto_batch_size(
@@ -307,9 +309,10 @@ def _run_dask(spec: Spec, runner: str, scheduler: Optional[str], workers: Option
             result.wall = time.perf_counter() - t0
             bar.close()
         finally:
-            try:
-                if cluster is not None:
+            if cluster is not None:
+                with contextlib.suppress(Exception):  # a broken cluster is closed all the same
                     client.run(_quiet_teardown, on_error="ignore")
+            try:
                 client.close(timeout=10)
             finally:
                 if cluster is not None:
@@ -317,19 +320,28 @@ def _run_dask(spec: Spec, runner: str, scheduler: Optional[str], workers: Option
     return result
 
 
+def _common_build(builds: Dict[str, str]) -> str:
+    """The one build every worker runs (worker address -> ``runners.build_id``)."""
+    if len(set(builds.values())) != 1:
+        raise StoreError("the workers run different builds, whose rows would be mixed: "
+                         + "; ".join(f"{w}: {b}" for w, b in sorted(builds.items()))
+                         + ". Give every worker the same library and FMUs")
+    return next(iter(builds.values()))
+
+
 def _quiet_teardown() -> None:
-    """Run on every embedded worker before the cluster closes, when every result is in: a
-    worker whose heartbeat is in flight as the scheduler goes away logs "Failed to
-    communicate with scheduler during heartbeat" with a traceback (about once in 20 closes
-    of the benchmark), which is not an error of the run."""
+    """Run on every embedded worker before the cluster closes, when the run has ended (done,
+    stopped or failed): a worker whose heartbeat is in flight as the scheduler goes away logs
+    "Failed to communicate with scheduler during heartbeat" with a traceback (about once in
+    20 closes of the benchmark), which is not an error of the run."""
     logging.getLogger("distributed").setLevel(logging.CRITICAL)
 
 
 def _run_on(client: Any, runner: str, batches: Sequence[Sequence[Case]],
             store_rows: Callable[[Sequence[Tuple[str, Dict[str, Any]]]], None],
-            result: RunResult, stop: threading.Event) -> bool:
-    """Runs the batches until every one is stored, or until ``stop`` is set: then what is
-    left is cancelled, and the return is whether anything was."""
+            result: RunResult, stop: _Stop) -> bool:
+    """Runs the batches until every one is stored, or until a stop is requested: then what
+    has finished is stored, the rest cancelled, and the return is whether anything was."""
     from concurrent.futures import CancelledError
 
     from dask.distributed import as_completed
@@ -351,12 +363,12 @@ def _run_on(client: Any, runner: str, batches: Sequence[Sequence[Case]],
         store_rows([(c.case_id, {**runners.error_metrics(message), "wall_time": None})
                     for c in batch])
 
+    if stop.requested:  # during the cluster's start: nothing submitted
+        return True
     queue = as_completed([submit(b, "batch") for b in batches])
     try:
-        while not queue.is_empty() and not stop.is_set():
+        while not queue.is_empty():
             ready = queue.next_batch(block=False)
-            if not ready:
-                stop.wait(POLL)
             for fut in ready:
                 batch = owner.pop(fut.key)
                 try:
@@ -387,6 +399,10 @@ def _run_on(client: Any, runner: str, batches: Sequence[Sequence[Case]],
                     store_rows(pairs)
                 finally:
                     fut.release()
+            if stop.requested:  # after storing what had finished
+                break
+            if not ready:
+                time.sleep(POLL)
     finally:
         unstored = queue.count()  # computing, or finished and not yet stored
         left = list(getattr(queue, "futures", ()))

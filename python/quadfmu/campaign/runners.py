@@ -20,7 +20,6 @@ import math
 import os
 import signal
 import time
-from pathlib import Path
 from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 #: The channels of ``time_saturated``, the axes of the tables.
@@ -75,35 +74,36 @@ def warm(name: str, controllers: Sequence[Any] = ()) -> int:
 
         native.library()
     else:
-        from ..masters import HELIX, PLANT
-
-        for identifier in (HELIX, *dict.fromkeys(c.fmu for c in controllers), PLANT):
+        for identifier in _fmus_of(controllers):
             _STATE["fmu_pool"].instance(identifier)
     return os.getpid()
 
 
 def build_id(name: str, controllers: Sequence[Any] = ()) -> str:
-    """What runner ``name`` runs, in this process: the SHA-256 of the library file (native)
-    or of the FMU files the cases of ``controllers`` (a spec's) use (fmu). A campaign folder
-    records it, so that a rerun after a rebuild does not mix rows of two builds."""
+    """What runner ``name`` runs in this process: the SHA-256 of the library file as it was
+    loaded (native), or of the FMU files the cases of ``controllers`` (a spec's) use, as they
+    were extracted (fmu); loads or extracts them if not done yet. A campaign folder records
+    it, so that a rerun after a rebuild does not mix rows of two builds; a long-lived worker
+    that loaded an older file reports the older build."""
     import hashlib
 
-    from .. import locate
-
     if name == "native":
-        files = [locate.library()]
-    elif name == "fmu":
-        from ..masters import HELIX, PLANT
+        from .. import native
 
-        folder = locate.fmu_dir()
-        files = [locate.fmu(i, folder)
-                 for i in (HELIX, *dict.fromkeys(c.fmu for c in controllers), PLANT)]
-    else:
-        raise ValueError(f"unknown runner {name!r} (native, fmu)")
+        return f"native {native.build()[:16]}"
+    runner(name)
+    pool = _STATE["fmu_pool"]
     h = hashlib.sha256()
-    for f in files:
-        h.update(Path(f).read_bytes())
-    return f"{name} {h.hexdigest()[:16]}"
+    for identifier in _fmus_of(controllers):
+        h.update(pool.extracted(identifier).sha256.encode())
+    return f"fmu {h.hexdigest()[:16]}"
+
+
+def _fmus_of(controllers: Sequence[Any]) -> List[str]:
+    """The FMUs that cases of ``controllers`` (a spec's) instantiate."""
+    from ..masters import HELIX, PLANT
+
+    return [HELIX, *dict.fromkeys(c.fmu for c in controllers), PLANT]
 
 
 def _num(v: Any) -> Optional[float]:

@@ -112,16 +112,15 @@ def row_of(spec: Spec, case: Case, runner: str, metrics: Mapping[str, Any]) -> D
 class Store:
     """A campaign folder, opened for one campaign (its cases)."""
 
-    def __init__(self, root: Path, spec: Spec, cases: Sequence[Case],
-                 build: Optional[str] = None):
+    def __init__(self, root: Path, spec: Spec, cases: Sequence[Case]):
         self.root = Path(root)
         self.parts = self.root / "cases"
         self.spec = spec
         self.columns = columns_of(spec, cases)
         self.schema = schema_of(self.columns)
         self.key = campaign_key(cases)
-        self.build = build
-        meta_path = self.root / "campaign.json"
+        self.build: Optional[str] = None
+        self.meta_path = meta_path = self.root / "campaign.json"
         self.done: Set[str] = set(done_ids(self.root))
         if meta_path.is_file():
             meta = json.loads(meta_path.read_text())
@@ -131,20 +130,32 @@ class Store:
                     f"{meta.get('cases')} cases, key {meta.get('key')}; this spec gives "
                     f"{len(cases)} cases, key {self.key}): give another output folder, or "
                     "remove that one")
-            if build is not None and meta.get("build") != build and self.done:
-                raise StoreError(
-                    f"{self.root} holds cases run by another build ({meta.get('build')}; this "
-                    f"run: {build}): rows of two builds would be mixed. Give another output "
-                    "folder, or remove that one to run every case with this build")
         self.parts.mkdir(parents=True, exist_ok=True)
-        if not meta_path.is_file() or not self.done:
+        if not meta_path.is_file():
             _write_text(meta_path, json.dumps({
-                "name": spec.name, "cases": len(cases), "key": self.key, "build": build,
+                "name": spec.name, "cases": len(cases), "key": self.key, "build": None,
                 "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
                 "columns": [list(c) for c in self.columns]}, indent=1) + "\n")
         if spec.text:
             _write_text(self.root / "spec.toml", spec.text)
         self._seq = 1 + max((int(p.name.split("-")[1]) for p in self._files()), default=0)
+
+    def claim(self, build: str) -> None:
+        """Record ``build`` (:func:`quadfmu.campaign.runners.build_id`) as the one that runs
+        this folder's cases. Refused if the folder holds rows of another build, or of one it
+        did not record: rows of two builds are never mixed."""
+        meta = json.loads(self.meta_path.read_text())
+        old = meta.get("build")
+        if old != build:
+            if self.done:
+                what = f"another build ({old})" if old else "a build it did not record"
+                raise StoreError(
+                    f"{self.root} holds {len(self.done)} cases run by {what}; this run: "
+                    f"{build}. Rows of two builds would be mixed: give another output folder, "
+                    "or remove that one to run every case with this build")
+            meta["build"] = build
+            _write_text(self.meta_path, json.dumps(meta, indent=1) + "\n")
+        self.build = build
 
     def _files(self) -> List[Path]:
         return sorted(self.parts.glob("part-*.parquet"))
