@@ -53,7 +53,11 @@ POLL = 0.02
 QUIET = {"distributed.worker.profile.enabled": False,
          "distributed.admin.tick.interval": "500ms",
          "distributed.admin.system-monitor.interval": "2s",
-         "distributed.worker.memory.monitor-interval": "1s"}
+         "distributed.worker.memory.monitor-interval": "1s",
+         # the nanny's MALLOC_TRIM_THRESHOLD_=65536 (memory back to the kernel soon, for
+         # workers holding large data) is not set: a case holds a few MB, and a process
+         # started with it ran the fmu runner's case 3 % slower (docs/benchmarks.md)
+         "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}
 
 
 def available_cores() -> int:
