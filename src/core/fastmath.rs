@@ -43,13 +43,17 @@ pub fn avx2() -> bool {
         1 => false,
         2 => true,
         _ => {
-            let on = std::arch::is_x86_feature_detected!("avx2")
-                && std::arch::is_x86_feature_detected!("fma")
-                && std::env::var_os("QUADFMU_NO_AVX2").is_none();
+            let on = cpu_has_avx2_and_fma() && std::env::var_os("QUADFMU_NO_AVX2").is_none();
             AVX2.store(if on { 2 } else { 1 }, Relaxed);
             on
         }
     }
+}
+
+/// Whether the CPU has the two features the AVX2 versions are compiled for.
+#[cfg(target_arch = "x86_64")]
+pub(crate) fn cpu_has_avx2_and_fma() -> bool {
+    std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -59,9 +63,7 @@ static AVX2: std::sync::atomic::AtomicU8 = std::sync::atomic::AtomicU8::new(0);
 /// the same bits.
 #[cfg(all(test, target_arch = "x86_64"))]
 pub(crate) fn force_avx2(on: bool) {
-    let on = on
-        && std::arch::is_x86_feature_detected!("avx2")
-        && std::arch::is_x86_feature_detected!("fma");
+    let on = on && cpu_has_avx2_and_fma();
     AVX2.store(if on { 2 } else { 1 }, std::sync::atomic::Ordering::Relaxed);
 }
 

@@ -230,8 +230,7 @@ fn fast_path_is_the_scalar_reference_to_1e_9_on_every_metric() {
 #[cfg(target_arch = "x86_64")]
 #[test]
 fn avx2_and_baseline_give_the_same_bits() {
-    if !(std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma"))
-    {
+    if !super::fastmath::cpu_has_avx2_and_fma() {
         eprintln!("no AVX2 and FMA on this CPU: the two versions cannot be compared here");
         return;
     }

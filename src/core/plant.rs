@@ -407,7 +407,7 @@ impl<const N: usize> AttitudeAnchor<N> {
     #[inline(always)]
     fn sin_cos(&self, x: [V<N>; 3]) -> ([V<N>; 3], [V<N>; 3]) {
         // loops, not `std::array::from_fn` closures: LLVM left those out of line, compiled
-        // without the caller's AVX2 and FMA, and `V::mul_add` became glibc's `fma` (the
+        // without the caller's AVX2 and FMA, and `V::mul_add` became a call of `fma` (the
         // batched run 2.2× slower)
         let mut d = x;
         for j in 0..3 {

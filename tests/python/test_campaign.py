@@ -484,19 +484,21 @@ def test_warming_the_fmu_runner_readies_the_fmus_of_the_campaign(monkeypatch):
     assert pool.created == 3
 
 
-def test_the_embedded_workers_keep_the_malloc_defaults():
+def test_the_embedded_workers_keep_the_malloc_defaults(monkeypatch):
     """The engine's Dask settings drop the nanny's MALLOC_TRIM_THRESHOLD_=65536 (the fmu
     runner's cases ran ~3 % slower in a process started with it, docs/benchmarks.md): a
     worker of the embedded cluster has the environment of the command that starts it."""
     import dask
     from distributed import Client, LocalCluster
 
-    before = os.environ.get("MALLOC_TRIM_THRESHOLD_")
+    # not set here (distributed writes it into this process's environment when a nanny of
+    # its defaults spawns a worker, so an earlier cluster could leave it behind)
+    monkeypatch.delenv("MALLOC_TRIM_THRESHOLD_", raising=False)
     with dask.config.set(engine.QUIET), \
             LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
                          dashboard_address=None) as cluster, Client(cluster) as client:
         got = set(client.run(lambda: os.environ.get("MALLOC_TRIM_THRESHOLD_")).values())
-    assert got == {before}
+    assert got == {None}
 
 
 def test_a_signal_in_the_dask_phase_is_a_request_to_stop_between_batches():

@@ -24,7 +24,7 @@ import json
 import os
 import time
 from pathlib import Path
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Set, Tuple
+from typing import Any, Dict, Iterable, List, Mapping, Sequence, Set, Tuple
 
 import pyarrow as pa
 import pyarrow.parquet as pq
@@ -119,7 +119,6 @@ class Store:
         self.columns = columns_of(spec, cases)
         self.schema = schema_of(self.columns)
         self.key = campaign_key(cases)
-        self.build: Optional[str] = None
         self.meta_path = meta_path = self.root / "campaign.json"
         self.done: Set[str] = set(done_ids(self.root))
         if meta_path.is_file():
@@ -155,7 +154,6 @@ class Store:
                     "or remove that one to run every case with this build")
             meta["build"] = build
             _write_text(self.meta_path, json.dumps(meta, indent=1) + "\n")
-        self.build = build
 
     def _files(self) -> List[Path]:
         return sorted(self.parts.glob("part-*.parquet"))
