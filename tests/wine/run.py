@@ -8,9 +8,11 @@
    examples/wine/master.c, an FMI master in C, is built natively (gcc, dlopen) and run on the
    linux64 binaries, then cross-compiled (x86_64-w64-mingw32-gcc) and run under Wine on the
    win64 DLLs. Both runs' Tables 1-2 figures must match the native run to 1e-9 relative.
+3. The Wine run again with QUADFMU_NO_AVX2=1: core::fastmath's portable path (the software
+   `fma` of the Windows C runtime), to the same tolerance.
 
-If Wine is not installed, step 2 under Wine is skipped with a message (exit 0); a missing
-dist/ or a missing win64 binary is an error (run `make fmus`).
+A missing Wine, MinGW, dist/ or win64 binary is an error, never a skip (`make test` installs
+the tools, build/install-deps.sh; `make fmus` builds the binaries).
 """
 import argparse
 import importlib.util
@@ -196,9 +198,10 @@ def main():
     run([MINGW_CC, *CFLAGS, *inc, src, "-static", "-o", out / "master.exe"])
     wine = shutil.which("wine") or shutil.which("wine64")
     if wine is None:
-        print("SKIP: wine is not installed (apt-get install wine wine64), so the win64 DLLs "
-              "were checked (exports, imports) but not run")
-        return status
+        # A test that cannot run is a failure, not a skip (`make test` installs Wine itself,
+        # build/install-deps.sh).
+        sys.exit("error: wine not found (apt-get install wine wine64): the win64 DLLs were "
+                 "checked (exports, imports) but not run")
     prefix = out.parent / "wineprefix"
     env = dict(os.environ, WINEDEBUG="-all", WINEPREFIX=str(prefix),
                WINEDLLOVERRIDES="mscoree,mshtml=")
@@ -217,6 +220,13 @@ def main():
     with open(out / "wine.json", "w") as f:
         run([wine, out / "master.exe", win_dir], stdout=f, env=env, timeout=1800)
     status |= compare(a.native, out / "wine.json", "FMI master in C under Wine, win64 DLLs")
+    # The portable path of core::fastmath (a CPU without AVX2 and FMA), whose fused
+    # multiply-adds are the C runtime's software `fma` on Windows.
+    with open(out / "wine-portable.json", "w") as f:
+        run([wine, out / "master.exe", win_dir], stdout=f, env=dict(env, QUADFMU_NO_AVX2="1"),
+            timeout=1800)
+    status |= compare(a.native, out / "wine-portable.json",
+                      "FMI master in C under Wine, win64 DLLs, QUADFMU_NO_AVX2=1")
     return status
 
 
