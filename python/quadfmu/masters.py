@@ -40,6 +40,7 @@ from __future__ import annotations
 
 import atexit
 import hashlib
+import io
 import math
 import re
 import shutil
@@ -247,8 +248,12 @@ class FmuPool:
         if e is None:
             folder = self.dist if self.dist is not None else locate.fmu_dir()
             path = locate.fmu(identifier, folder)
-            sha = hashlib.sha256(Path(path).read_bytes()).hexdigest()
-            e = _Extracted(path, read_model_description(str(path)), extract(str(path)), sha)
+            # One read: the hash is of the bytes extracted, even if the file is rebuilt
+            # meanwhile.
+            data = Path(path).read_bytes()
+            unzipdir = extract(io.BytesIO(data))
+            e = _Extracted(path, read_model_description(unzipdir), unzipdir,
+                           hashlib.sha256(data).hexdigest())
             self._extracted[identifier] = e
         return e
 
