@@ -8,8 +8,8 @@
    examples/wine/master.c, an FMI master in C, is built natively (gcc, dlopen) and run on the
    linux64 binaries, then cross-compiled (x86_64-w64-mingw32-gcc) and run under Wine on the
    win64 DLLs. Both runs' Tables 1-2 figures must match the native run to 1e-9 relative.
-3. The Wine run again with QUADFMU_NO_AVX2=1: core::fastmath's portable path (the software
-   `fma` of the Windows C runtime), to the same tolerance.
+3. The Wine run again with QUADFMU_NO_AVX2=1: core::fastmath's portable path (a software
+   `fma`, linked into each DLL), to the same tolerance.
 
 A missing Wine, MinGW, dist/ or win64 binary is an error, never a skip (`make test` installs
 the tools, build/install-deps.sh; `make fmus` builds the binaries).
@@ -221,7 +221,7 @@ def main():
         run([wine, out / "master.exe", win_dir], stdout=f, env=env, timeout=1800)
     status |= compare(a.native, out / "wine.json", "FMI master in C under Wine, win64 DLLs")
     # The portable path of core::fastmath (a CPU without AVX2 and FMA), whose fused
-    # multiply-adds are the C runtime's software `fma` on Windows.
+    # multiply-adds call the software `fma` linked into the DLL.
     with open(out / "wine-portable.json", "w") as f:
         run([wine, out / "master.exe", win_dir], stdout=f, env=dict(env, QUADFMU_NO_AVX2="1"),
             timeout=1800)
