@@ -33,8 +33,8 @@ use std::ops::{Add, AddAssign, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 /// environment does not set `QUADFMU_NO_AVX2` (read once; e.g. for valgrind, which does not
 /// decode every AVX instruction). The results are the same bits either way (the polynomials'
 /// [`V::mul_add`] is one FMA instruction in these versions, a call of the `fma` function in
-/// the others: correctly rounded on Linux, where the test compares them; the win64 DLLs'
-/// fallback is not tested); only the speed differs.
+/// the others: the test `avx2_and_baseline_give_the_same_bits` compares them on Linux, and
+/// `make test-wine` runs the win64 DLLs both ways); only the speed differs.
 #[cfg(target_arch = "x86_64")]
 #[inline]
 pub fn avx2() -> bool {

@@ -221,10 +221,16 @@ def main():
         run([wine, out / "master.exe", win_dir], stdout=f, env=env, timeout=1800)
     status |= compare(a.native, out / "wine.json", "FMI master in C under Wine, win64 DLLs")
     # The portable path of core::fastmath (a CPU without AVX2 and FMA), whose fused
-    # multiply-adds call the software `fma` linked into the DLL.
+    # multiply-adds call the software `fma` linked into the DLL. The setting must reach the
+    # Windows process, or this run would repeat the one above and prove nothing.
+    portable = dict(env, QUADFMU_NO_AVX2="1")
+    seen = subprocess.run([wine, "cmd", "/c", "echo", "%QUADFMU_NO_AVX2%"], env=portable,
+                          capture_output=True, text=True, timeout=300).stdout.strip()
+    if seen != "1":
+        sys.exit(f"error: QUADFMU_NO_AVX2=1 does not reach a Windows process under Wine "
+                 f"(it sees {seen!r}): the portable path cannot be tested")
     with open(out / "wine-portable.json", "w") as f:
-        run([wine, out / "master.exe", win_dir], stdout=f, env=dict(env, QUADFMU_NO_AVX2="1"),
-            timeout=1800)
+        run([wine, out / "master.exe", win_dir], stdout=f, env=portable, timeout=1800)
     status |= compare(a.native, out / "wine-portable.json",
                       "FMI master in C under Wine, win64 DLLs, QUADFMU_NO_AVX2=1")
     return status
