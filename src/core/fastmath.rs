@@ -336,6 +336,7 @@ fn estrin<const N: usize, const K: usize>(x: V<N>, c: &[f64; K]) -> V<N> {
     let p = |i: usize| x.mul_add(V::splat(c[i + 1]), V::splat(c[i]));
     let x2 = x * x;
     match K {
+        3 => x2.mul_add(V::splat(c[2]), p(0)),
         4 => p(2).mul_add(x2, p(0)),
         5 => {
             let x4 = x2 * x2;
@@ -517,7 +518,30 @@ pub fn sin_cosm1_small<const N: usize>(d: V<N>) -> (V<N>, V<N>) {
 /// `sin a + (sin a (cos δ − 1) + cos a sin δ)`, `cos a + (cos a (cos δ − 1) − sin a sin δ)`.
 #[inline(always)]
 pub fn sin_cos_near<const N: usize>(sa: V<N>, ca: V<N>, d: V<N>) -> (V<N>, V<N>) {
-    let (sd, cm1) = sin_cosm1_small(d);
+    addition(sa, ca, sin_cosm1_small(d))
+}
+
+/// Largest |δ| for which [`sin_cos_tight`] uses its shorter polynomials.
+pub const TIGHT: f64 = 1.0 / 64.0;
+
+/// `(sin δ, cos δ − 1)` for |δ| ≤ [`TIGHT`]: Taylor polynomials to δ⁷ and δ⁶ (truncation
+/// δ⁹/9! < 2e-22 and δ⁸/8! < 9e-20, absolute).
+#[inline(always)]
+pub fn sin_cosm1_tight<const N: usize>(d: V<N>) -> (V<N>, V<N>) {
+    let z = d * d;
+    let s = d + d * z * estrin(z, &[-1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0]);
+    let c = z * estrin(z, &[-0.5, 1.0 / 24.0, -1.0 / 720.0]);
+    (s, c)
+}
+
+/// [`sin_cos_near`] for |δ| ≤ [`TIGHT`], with [`sin_cosm1_tight`].
+#[inline(always)]
+pub fn sin_cos_tight<const N: usize>(sa: V<N>, ca: V<N>, d: V<N>) -> (V<N>, V<N>) {
+    addition(sa, ca, sin_cosm1_tight(d))
+}
+
+#[inline(always)]
+fn addition<const N: usize>(sa: V<N>, ca: V<N>, (sd, cm1): (V<N>, V<N>)) -> (V<N>, V<N>) {
     (sa + (sa * cm1 + ca * sd), ca + (ca * cm1 - sa * sd))
 }
 
@@ -658,22 +682,47 @@ mod tests {
     }
 
     #[test]
-    fn sin_cos_near_within_two_ulp_of_glibc() {
-        let mut rng = Rng(11);
-        let mut w = 0.0f64;
-        for _ in 0..200_000 {
-            let a = rng.range(-4.0, 4.0);
-            let d = rng.range(-NEAR, NEAR);
-            let (sa, ca) = a.sin_cos();
-            let x = a + d;
-            let (s, c) = sin_cos_near(V([sa]), V([ca]), V([x - a]));
-            // Against the absolute scale 1 (sin, cos near 0 have tiny ulps): the error is an
-            // ulp of the larger of the two.
-            let scale = 2f64.powi(-52);
-            w = w.max((s.0[0] - x.sin()).abs() / scale);
-            w = w.max((c.0[0] - x.cos()).abs() / scale);
+    fn sin_cos_near_and_tight_within_two_ulp_of_glibc() {
+        type F = fn(V<1>, V<1>, V<1>) -> (V<1>, V<1>);
+        let cases: [(&str, F, f64); 2] = [
+            ("sin_cos_near", sin_cos_near, NEAR),
+            ("sin_cos_tight", sin_cos_tight, TIGHT),
+        ];
+        for (name, f, lim) in cases {
+            let mut rng = Rng(11);
+            let mut w = 0.0f64;
+            for _ in 0..200_000 {
+                let a = rng.range(-4.0, 4.0);
+                let d = rng.range(-lim, lim);
+                let (sa, ca) = a.sin_cos();
+                let x = a + d;
+                let (s, c) = f(V([sa]), V([ca]), V([x - a]));
+                // Against the absolute scale 1 (sin, cos near 0 have tiny ulps): the error is
+                // an ulp of the larger of the two.
+                let scale = 2f64.powi(-52);
+                w = w.max((s.0[0] - x.sin()).abs() / scale);
+                w = w.max((c.0[0] - x.cos()).abs() / scale);
+            }
+            eprintln!("{name}: {w} ulp of 1 from glibc");
+            assert!(w <= 2.0, "{name}: {w} ulp of 1");
         }
-        eprintln!("sin_cos_near: {w} ulp of 1 from glibc");
-        assert!(w <= 2.0, "sin_cos_near: {w} ulp of 1");
+    }
+
+    /// The shorter polynomials of `sin_cos_tight` against the longer ones of `sin_cos_near`
+    /// where both apply: within the truncation bound of the shorter (< 1e-19), so at most one
+    /// rounding apart.
+    #[test]
+    fn tight_and_near_polynomials_agree() {
+        let mut rng = Rng(13);
+        for _ in 0..200_000 {
+            let d = V([rng.range(-TIGHT, TIGHT)]);
+            let (s1, c1) = sin_cosm1_tight(d);
+            let (s2, c2) = sin_cosm1_small(d);
+            assert!(ulps(s1.0[0], s2.0[0]) <= 1.0, "sin {d:?}");
+            assert!(
+                (c1.0[0] - c2.0[0]).abs() <= 1e-19 + f64::EPSILON * c2.0[0].abs(),
+                "cos {d:?}"
+            );
+        }
     }
 }

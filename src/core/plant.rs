@@ -403,7 +403,8 @@ impl<const N: usize> AttitudeAnchor<N> {
     }
     /// `(sin, cos)` of the three angles `x` at a stage, chosen lane by lane as the single
     /// plant chooses ([`rhs_rows`]): from the step's anchor where all three angles of that
-    /// lane are near it, by libm otherwise. A case's bits never depend on the other lanes.
+    /// lane are near it (by [`fastmath::sin_cos_tight`] where they are within
+    /// [`fastmath::TIGHT`]), by libm otherwise. A case's bits never depend on the other lanes.
     #[inline(always)]
     fn sin_cos(&self, x: [V<N>; 3]) -> ([V<N>; 3], [V<N>; 3]) {
         // loops, not `std::array::from_fn` closures: LLVM left those out of line, compiled
@@ -413,12 +414,24 @@ impl<const N: usize> AttitudeAnchor<N> {
         for j in 0..3 {
             d[j] = x[j] - self.att[j];
         }
-        let lim = V::splat(fastmath::NEAR);
-        let near = d[0].abs().le(lim) & d[1].abs().le(lim) & d[2].abs().le(lim);
+        let within = |lim: f64| {
+            let lim = V::splat(lim);
+            d[0].abs().le(lim) & d[1].abs().le(lim) & d[2].abs().le(lim)
+        };
         let mut anchored = [(d[0], d[0]); 3];
-        for j in 0..3 {
-            anchored[j] = fastmath::sin_cos_near(self.sin[j], self.cos[j], d[j]);
+        let tight = within(fastmath::TIGHT);
+        if tight.all() {
+            for j in 0..3 {
+                anchored[j] = fastmath::sin_cos_tight(self.sin[j], self.cos[j], d[j]);
+            }
+            return (anchored.map(|a| a.0), anchored.map(|a| a.1));
         }
+        for j in 0..3 {
+            let (s, c) = fastmath::sin_cos_near(self.sin[j], self.cos[j], d[j]);
+            let (st, ct) = fastmath::sin_cos_tight(self.sin[j], self.cos[j], d[j]);
+            anchored[j] = (V::select(tight, st, s), V::select(tight, ct, c));
+        }
+        let near = within(fastmath::NEAR);
         if near.all() {
             return (anchored.map(|a| a.0), anchored.map(|a| a.1));
         }
@@ -451,6 +464,8 @@ impl DisturbanceLanes<1> {
 struct TimeAnchor {
     t: f64,
     near: bool,
+    /// Stage times within [`fastmath::TIGHT`] (2τ too): [`fastmath::sin_cos_tight`].
+    tight: bool,
     sin_cos_t: (f64, f64),
     sin_cos_2t: (f64, f64),
 }
@@ -461,19 +476,28 @@ impl TimeAnchor {
             t,
             // Stage times lie within h of t; 2τ within 2h of 2t.
             near: 2.0 * h <= fastmath::NEAR,
+            tight: 2.0 * h <= fastmath::TIGHT,
             sin_cos_t: t.sin_cos(),
             sin_cos_2t: (2.0 * t).sin_cos(),
         }
     }
+    /// `(sin, cos)` at `anchor + d` from `(sin, cos)` of the anchor (`near` must hold).
+    #[inline(always)]
+    fn anchored<const N: usize>(&self, (s, c): (f64, f64), d: V<N>) -> (V<N>, V<N>) {
+        if self.tight {
+            fastmath::sin_cos_tight(V::splat(s), V::splat(c), d)
+        } else {
+            fastmath::sin_cos_near(V::splat(s), V::splat(c), d)
+        }
+    }
+
     /// [`TimeAnchor::profile`] at four times within the step (`near` must hold); the same
     /// operations on each lane.
     #[inline(always)]
     fn profile_lanes(&self, tau: V<4>) -> V<4> {
         let d = tau - self.t;
-        let (s, c) = self.sin_cos_t;
-        let cos = fastmath::sin_cos_near(V::splat(s), V::splat(c), d).1;
-        let (s2, c2) = self.sin_cos_2t;
-        let sin2 = fastmath::sin_cos_near(V::splat(s2), V::splat(c2), 2.0 * d).0;
+        let cos = self.anchored(self.sin_cos_t, d).1;
+        let sin2 = self.anchored(self.sin_cos_2t, 2.0 * d).0;
         V::select(
             tau.lt(V::splat(super::disturbance::SWITCH_TIME)),
             0.2 * cos,
@@ -485,7 +509,7 @@ impl TimeAnchor {
     #[inline(always)]
     fn profile(&self, tau: f64) -> f64 {
         let d = tau - self.t;
-        let near = |(s, c): (f64, f64), d: f64| fastmath::sin_cos_near(V([s]), V([c]), V([d]));
+        let near = |sc: (f64, f64), d: f64| self.anchored(sc, V([d]));
         if tau < super::disturbance::SWITCH_TIME {
             let c = if self.near {
                 near(self.sin_cos_t, d).1 .0[0]
@@ -672,7 +696,10 @@ struct RowParams {
 #[inline(always)]
 fn rhs_rows(p: &RowParams, d: f64, s: &Rows) -> Rows {
     let delta = s.att - p.a0;
-    let (sn, cs) = if delta.abs().le(V::splat(fastmath::NEAR)).all() {
+    let small = delta.abs();
+    let (sn, cs) = if small.le(V::splat(fastmath::TIGHT)).all() {
+        fastmath::sin_cos_tight(p.sin0, p.cos0, delta)
+    } else if small.le(V::splat(fastmath::NEAR)).all() {
         fastmath::sin_cos_near(p.sin0, p.cos0, delta)
     } else {
         (s.att.map(f64::sin), s.att.map(f64::cos))

@@ -6,8 +6,10 @@
 //!
 //! The order of operations is that of the scalar reference ([`super::Ppasmc::channel`])
 //! except where noted: `a` of eq. (13) as `1/(ρ(1 + b)(1 − b))` (one division instead of
-//! three), `1/ρ`, `1/(1 − |b|)` and `−1/(2 width²)` once and multiplied by, `tanh(w)` and `e^{−2|w|}` of `ln cosh w` from one `expm1`, `|e|^{p/q}`, `|s|^γ` and
-//! χ(s) as `exp(y ln x)` with `ln|s|` shared by `|s|^γ` and χ.
+//! three); `1/ρ`, `1/(1 − |b|)`, `−1/(2 width²)`, `l/n^{1−Δ}` and `1/g` (m or I) once and
+//! multiplied by; `tanh(w)` and `e^{−2|w|}` of `ln cosh w` from one `expm1`; `|e|^{p/q}` and
+//! χ(s) as `exp(y ln x)` with `ln|s|` shared by `|s|^γ` and χ; `|s|^γ` as `|s|^k √|s|` where
+//! γ is a half-integer ([`half_integer_pow`]); the RBF nodes by [`rbf_hidden`]'s recurrence.
 
 use super::envelope::{CompensationDenominator, RhoCGuard};
 use super::observer::{RbfInput, MAX_NODES};
@@ -37,18 +39,29 @@ pub struct LaneParams<const N: usize> {
     centre: [V<N>; MAX_NODES],
     /// −1/(2 width²).
     neg_inv_w2: V<N>,
+    /// Whether the nodes' Gaussians come from the first by [`rbf_hidden`]'s recurrence (3 or
+    /// more nodes).
+    recurrence: bool,
+    /// Δ/width², Δ the spacing of the centres.
+    rbf_slope: V<N>,
+    /// `e^{−Δ²(2j − 1)/width²}`, j ≥ 1.
+    rbf_q: [V<N>; MAX_NODES],
     input: RbfInput,
     mu: V<N>,
     sigma1: V<N>,
     sigma2: V<N>,
-    l: V<N>,
     n: V<N>,
     ln_n: V<N>,
-    n_pow: V<N>,
+    /// `l/n^{1−Δ}` of eq. (20).
+    l_over_n_pow: V<N>,
+    /// `1/g` of eq. (3): m for x, y, z; I_x, I_y, I_z for φ, θ, ψ (eq. (30) multiplies by it).
+    inv_g: V<N>,
     v: V<N>,
     delta: V<N>,
     epsilon: V<N>,
     gamma: V<N>,
+    /// `Some(k)` if γ = k/2 (k ≤ [`MAX_HALVES`]): `|s|^γ` by [`half_integer_pow`].
+    gamma_halves: Option<u32>,
     k_chi: V<N>,
     chi: ChiForm,
     k_xi: V<N>,
@@ -68,6 +81,7 @@ impl<const N: usize> LaneParams<N> {
                 && p.rbf.nodes == p0.rbf.nodes
                 && p.reaching_law.chi == p0.reaching_law.chi
                 && p.rho_c_guard == p0.rho_c_guard
+                && halves(p.reaching_law.gamma) == halves(p0.reaching_law.gamma)
         });
         if !same {
             return None;
@@ -76,6 +90,7 @@ impl<const N: usize> LaneParams<N> {
             V(std::array::from_fn(|k| f(params[k], channel[k])))
         };
         let nodes = p0.rbf.nodes;
+        let spacing = |p: &PpasmcParams| 2.0 * p.rbf.centre_span / (p.rbf.nodes.max(2) - 1) as f64;
         Some(LaneParams {
             rho_0: lane(&|p, i| p.rho_0[i]),
             rho_inf: lane(&|p, i| p.rho_inf[i]),
@@ -102,21 +117,37 @@ impl<const N: usize> LaneParams<N> {
                 })
             }),
             neg_inv_w2: lane(&|p, _| -1.0 / (2.0 * p.rbf.width * p.rbf.width)),
+            recurrence: nodes >= 3,
+            rbf_slope: lane(&|p, _| spacing(p) / (p.rbf.width * p.rbf.width)),
+            rbf_q: std::array::from_fn(|j| {
+                lane(&|p, _| {
+                    let (d, w) = (spacing(p), p.rbf.width);
+                    (-d * d * (2.0 * j as f64 - 1.0) / (w * w)).exp()
+                })
+            }),
             input: p0.rbf.input,
             mu: lane(&|p, _| p.rbf.mu),
             sigma1: lane(&|p, _| p.rbf.sigma1),
             sigma2: lane(&|p, _| p.rbf.sigma2),
-            l: lane(&|p, _| p.reaching_law.l),
             n: lane(&|p, _| p.reaching_law.n),
             ln_n: lane(&|p, _| p.reaching_law.n.ln()),
-            n_pow: lane(&|p, _| {
+            l_over_n_pow: lane(&|p, _| {
                 let r = &p.reaching_law;
-                r.n.powf(1.0 - r.delta_exp)
+                r.l / r.n.powf(1.0 - r.delta_exp)
+            }),
+            inv_g: lane(&|p, i| {
+                let lp = &p.loop_params;
+                if i < 3 {
+                    lp.m
+                } else {
+                    lp.inertia[i - 3]
+                }
             }),
             v: lane(&|p, _| p.reaching_law.v),
             delta: lane(&|p, _| p.reaching_law.delta),
             epsilon: lane(&|p, _| p.reaching_law.epsilon),
             gamma: lane(&|p, _| p.reaching_law.gamma),
+            gamma_halves: halves(p0.reaching_law.gamma),
             k_chi: lane(&|p, _| p.reaching_law.n / p.reaching_law.delta_exp),
             chi: p0.reaching_law.chi,
             k_xi: lane(&|p, _| p.k_xi),
@@ -135,9 +166,8 @@ pub struct LaneInputs<const N: usize> {
     /// `[x1d, ẋ1d, ẍ1d]`.
     pub desired: [V<N>; 3],
     pub e1_0: V<N>,
-    /// f and g of eq. (3).
+    /// f of eq. (3).
     pub f: V<N>,
-    pub g: V<N>,
     /// β, β̇, β̈ of eq. (7).
     pub beta: [V<N>; 3],
     pub rho_c: V<N>,
@@ -277,14 +307,12 @@ pub fn channels<const N: usize>(p: &LaneParams<N>, x: &LaneInputs<N>) -> LaneEva
         RbfInput::TransformedError => [e_rho, de_rho],
     };
     let th = fm::tanh(p.mu * s);
+    let hidden = rbf_hidden(p, xr);
     let mut wh = zero;
     let mut d_w_hat = [zero; MAX_NODES];
     #[allow(clippy::needless_range_loop)]
     for j in 0..p.nodes {
-        let c = p.centre[j];
-        let (u, v) = (xr[0] - c, xr[1] - c);
-        let d2 = u * u + v * v;
-        let h = fm::exp(d2 * p.neg_inv_w2);
+        let h = hidden[j];
         wh += x.w_hat[j] * h;
         d_w_hat[j] = p.sigma1 * (s * h - x.w_hat[j]);
     }
@@ -298,8 +326,12 @@ pub fn channels<const N: usize>(p: &LaneParams<N>, x: &LaneInputs<N>) -> LaneEva
     );
     let abs_s = s.abs();
     let ln_s = fm::ln(abs_s);
-    let r = p.delta + (1.0 - p.delta) * fm::exp(-p.epsilon * fm::exp(p.gamma * ln_s));
-    let linear = p.l * r / p.n_pow;
+    let s_gamma = match p.gamma_halves {
+        Some(k) => half_integer_pow(abs_s, k),
+        None => fm::exp(p.gamma * ln_s),
+    };
+    let r = p.delta + (1.0 - p.delta) * fm::exp(-p.epsilon * s_gamma);
+    let linear = p.l_over_n_pow * r;
     let chi_in = match p.chi {
         ChiForm::Printed => fm::exp(p.k_chi * ln_s) / p.n,
         ChiForm::Continuous => fm::exp(p.k_chi * (ln_s - p.ln_n)),
@@ -310,7 +342,7 @@ pub fn channels<const N: usize>(p: &LaneParams<N>, x: &LaneInputs<N>) -> LaneEva
     let u = (-a * e_rho - d_gamma - x.f - d_hat + x.desired[2] + x.e1_0 * b2 + dc - p.eta * de_rho
         + p.k_s4 * p.k_xi * x.xi
         + s1_dot)
-        / x.g;
+        * p.inv_g;
     LaneEval {
         u,
         e1,
@@ -324,5 +356,174 @@ pub fn channels<const N: usize>(p: &LaneParams<N>, x: &LaneInputs<N>) -> LaneEva
         kappa,
         d_w_hat,
         d_lambda_hat,
+    }
+}
+
+/// The hidden layer of eq. (15), `h_j = exp(−|x − c_j|²/(2 width²))` with `c_j = c_0 + jΔ` on
+/// both inputs. With 3 or more nodes from two exponentials: the exponents differ by
+/// `E_j − E_{j−1} = Δ(a + b)/width² − Δ²(2j − 1)/width²` (a, b: the inputs less `c_0`), so
+/// `h_j = h_{j−1} · R · q_j` with `R = e^{Δ(a + b)/width²}`. A lane whose exponents leave
+/// [−700, 0] at the end nodes (where `h_j` could be subnormal) or whose `R` could overflow
+/// takes the direct exponentials instead (per lane: a channel's bits never depend on the
+/// other lanes). Each `h_j` is within about (2 + 3j + 3jY) ulp of the exact Gaussian,
+/// `Y = Δ(|a| + |b|)/width²`: the rounding of R's exponent amplified, as the direct `e^{E_j}`
+/// amplifies that of `E_j` (about (1 + 3|E_j|) ulp).
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // index loops are what LLVM packs most reliably
+fn rbf_hidden<const N: usize>(p: &LaneParams<N>, xr: [V<N>; 2]) -> [V<N>; MAX_NODES] {
+    let exponent = |j: usize| {
+        let c = p.centre[j];
+        let (u, v) = (xr[0] - c, xr[1] - c);
+        (u * u + v * v) * p.neg_inv_w2
+    };
+    let mut h = [V::splat(0.0); MAX_NODES];
+    if !p.recurrence {
+        for j in 0..p.nodes {
+            h[j] = fm::exp(exponent(j));
+        }
+        return h;
+    }
+    let e0 = exponent(0);
+    let last = exponent(p.nodes - 1);
+    let y = p.rbf_slope * ((xr[0] - p.centre[0]) + (xr[1] - p.centre[0]));
+    let lo = V::splat(-700.0);
+    let ok = e0.ge(lo) & last.ge(lo) & y.abs().le(V::splat(600.0));
+    h[0] = fm::exp(e0);
+    let r = fm::exp(y);
+    for j in 1..p.nodes {
+        h[j] = h[j - 1] * (r * p.rbf_q[j]);
+    }
+    if !ok.all() {
+        for j in 1..p.nodes {
+            h[j] = V::select(ok, h[j], fm::exp(exponent(j)));
+        }
+    }
+    h
+}
+
+/// Largest `k` for which γ = k/2 takes [`half_integer_pow`].
+const MAX_HALVES: u32 = 8;
+
+/// `Some(k)` if `gamma = k/2` for an integer `1 ≤ k ≤` [`MAX_HALVES`].
+fn halves(gamma: f64) -> Option<u32> {
+    let k = 2.0 * gamma;
+    (k == k.round() && (1.0..=MAX_HALVES as f64).contains(&k)).then_some(k as u32)
+}
+
+/// `a^{k/2}` for `a ≥ 0` as `√a` (k odd) times `a` ⌊k/2⌋ times, left to right: ≤ (1 + k/2)
+/// ulp, against (2 + 2|γ ln a|) ulp for `exp(γ ln a)` (eq. (20) with the default γ = 1.5:
+/// `a √a`, one square root instead of an exponential).
+#[inline(always)]
+fn half_integer_pow<const N: usize>(a: V<N>, k: u32) -> V<N> {
+    let mut r = if k % 2 == 1 { a.sqrt() } else { a };
+    for _ in 0..(k - 1) / 2 {
+        r = r * a;
+    }
+    r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lane_params<const N: usize>(p: &PpasmcParams) -> LaneParams<N> {
+        LaneParams::new([p; N], [0; N]).expect("one controller")
+    }
+
+    /// Relative distance in units of 2⁻⁵² (0 for equal values, NaN included).
+    fn rel_ulps(got: f64, want: f64) -> f64 {
+        if got == want || (got.is_nan() && want.is_nan()) {
+            return 0.0;
+        }
+        (got - want).abs() / (want.abs() * f64::EPSILON)
+    }
+
+    /// The recurrence against the direct exponentials, lane by lane, over inputs near the
+    /// centres, far from them (subnormal and zero Gaussians: the direct path), NaN, and lanes
+    /// of both kinds in one register; each lane's bits are those it has alone.
+    #[test]
+    fn rbf_recurrence_is_the_direct_exponentials() {
+        let mut p = PpasmcParams::default();
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut worst = 0.0f64;
+        for (nodes, span, width) in [(5, 1.0, 1.0), (3, 2.0, 0.5), (4, 0.3, 2.0), (2, 1.0, 1.0)] {
+            p.rbf.nodes = nodes;
+            p.rbf.centre_span = span;
+            p.rbf.width = width;
+            let l4 = lane_params::<4>(&p);
+            let l1 = lane_params::<1>(&p);
+            for round in 0..20_000 {
+                let scale = [3.0, 30.0, 1e3][round % 3];
+                let mut xr = [V([0.0; 4]); 2];
+                for x in &mut xr {
+                    for v in &mut x.0 {
+                        *v = scale * (2.0 * next() - 1.0);
+                    }
+                }
+                if round % 101 == 0 {
+                    xr[1].0[2] = f64::NAN;
+                }
+                let h = rbf_hidden(&l4, xr);
+                for k in 0..4 {
+                    let alone = rbf_hidden(&l1, [V([xr[0].0[k]]), V([xr[1].0[k]])]);
+                    for j in 0..nodes {
+                        assert_eq!(h[j].0[k].to_bits(), alone[j].0[0].to_bits());
+                        let c = l1.centre[j].0[0];
+                        let (u, v) = (xr[0].0[k] - c, xr[1].0[k] - c);
+                        let exponent = -(u * u + v * v) / (2.0 * width * width);
+                        let direct = exponent.exp();
+                        let e = rel_ulps(h[j].0[k], direct);
+                        let c0 = l1.centre[0].0[0];
+                        let big_y =
+                            l1.rbf_slope.0[0] * ((xr[0].0[k] - c0).abs() + (xr[1].0[k] - c0).abs());
+                        // Both sides' error bounds (see `rbf_hidden`).
+                        let j = j as f64;
+                        let bound =
+                            (2.0 + 3.0 * j + 3.0 * j * big_y) + (1.0 + 3.0 * exponent.abs());
+                        let j = j as usize;
+                        if direct.is_nan() {
+                            assert!(h[j].0[k].is_nan());
+                        } else if direct >= f64::MIN_POSITIVE {
+                            assert!(e <= bound, "node {j}: {e} ulp, bound {bound}");
+                            worst = worst.max(e / bound);
+                        } else {
+                            assert!(
+                                (h[j].0[k] - direct).abs() <= f64::MIN_POSITIVE * 1e-3,
+                                "node {j}: {} against {direct} at {:?}",
+                                h[j].0[k],
+                                (xr[0].0[k], xr[1].0[k])
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        eprintln!("rbf_hidden: at most {worst} of its error bound from the direct exponentials");
+    }
+
+    #[test]
+    fn half_integer_powers() {
+        assert_eq!(halves(1.5), Some(3));
+        assert_eq!(halves(4.0), Some(8));
+        assert_eq!(halves(1.25), None);
+        assert_eq!(halves(4.5), None);
+        for k in 1..=MAX_HALVES {
+            for a in [0.0, 1e-300, 1e-8, 0.3, 1.0, 2.5, 7e3, 1e60] {
+                let got = half_integer_pow(V([a]), k).0[0];
+                let want = a.powf(k as f64 / 2.0);
+                let e = rel_ulps(got, want);
+                assert!(
+                    e <= 1.0 + k as f64 / 2.0 || want == 0.0 && got == 0.0,
+                    "{a}^{k}/2: {e}"
+                );
+            }
+        }
+        assert!(half_integer_pow(V([f64::NAN]), 3).0[0].is_nan());
     }
 }

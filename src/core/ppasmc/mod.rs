@@ -859,7 +859,6 @@ impl Ppasmc {
         const B: [usize; 2] = [3, 4];
         let p = &self.params;
         let lp = &p.loop_params;
-        let g = lp.g_diag();
         let f = lp.drift(x);
         let (x1, x2) = (x.x1(), x.x2());
         let (beta, mut e1_0) = self.beta_and_start(t);
@@ -882,7 +881,7 @@ impl Ppasmc {
                 e1_0[i] = x1[i] - desired[i][0];
             }
         }
-        self.lanes(lanes_a, A, beta, x1, x2, &desired, &e1_0, f, g, &mut ch);
+        self.lanes(lanes_a, A, beta, x1, x2, &desired, &e1_0, f, &mut ch);
         let u_pos = Vector3::new(
             ch[0].map_or(0.0, |c: ChannelEval| c.u),
             ch[1].map_or(0.0, |c| c.u),
@@ -898,7 +897,7 @@ impl Ppasmc {
                 e1_0[i] = x1[i] - desired[i][0];
             }
         }
-        self.lanes(lanes_b, B, beta, x1, x2, &desired, &e1_0, f, g, &mut ch);
+        self.lanes(lanes_b, B, beta, x1, x2, &desired, &e1_0, f, &mut ch);
         let ch = ch.map(|c| c.expect("both stages evaluate every channel"));
         let cas = cascade_of(&ch, attitude, u_pos, desired);
         (ch, cas, e1_0)
@@ -917,7 +916,6 @@ impl Ppasmc {
     ) -> BatchFront<N> {
         use crate::core::fastmath::V;
         struct Pre {
-            g: Vector6<f64>,
             f: Vector6<f64>,
             x1: Vector6<f64>,
             x2: Vector6<f64>,
@@ -942,7 +940,6 @@ impl Ppasmc {
                 }
             }
             Pre {
-                g: lp.g_diag(),
                 f: lp.drift(x),
                 x1,
                 x2,
@@ -973,7 +970,6 @@ impl Ppasmc {
                 desired: std::array::from_fn(|j| lane(|k| pre[k].desired[i][j])),
                 e1_0: lane(|k| pre[k].e1_0[i]),
                 f: lane(|k| pre[k].f[i]),
-                g: lane(|k| pre[k].g[i]),
                 beta: std::array::from_fn(|j| lane(|k| pre[k].beta[i / 3][j])),
                 rho_c: lane(|k| st(k).rho_c),
                 xi: lane(|k| st(k).xi),
@@ -1033,7 +1029,6 @@ impl Ppasmc {
         desired: &[[f64; 3]; 6],
         e1_0: &[f64; 6],
         f: Vector6<f64>,
-        g: Vector6<f64>,
         out: &mut [Option<ChannelEval>; 6],
     ) {
         use crate::core::fastmath::V;
@@ -1047,7 +1042,6 @@ impl Ppasmc {
             desired: std::array::from_fn(|k| lane(idx, |i| desired[i][k])),
             e1_0: lane(idx, |i| e1_0[i]),
             f: lane(idx, |i| f[i]),
-            g: lane(idx, |i| g[i]),
             beta: std::array::from_fn(|k| lane(idx, |i| beta[i / 3][k])),
             rho_c: lane(idx, |i| st[i].rho_c),
             xi: lane(idx, |i| st[i].xi),
