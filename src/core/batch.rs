@@ -64,7 +64,8 @@ impl BatchCase {
 /// Runs every case as [`scenario::run`] would, [`LANES`] at a time; a last, incomplete group
 /// is filled with copies of its last case (computed and dropped), and a group whose cases
 /// cannot share lanes (different RBF node counts or inputs, χ forms, compensation
-/// denominators, or substep lengths) runs one case at a time. One result per case.
+/// denominators, ρ_c guards, γ forms (half-integer or not, [`LaneParams`]), or substep lengths)
+/// runs one case at a time. One result per case.
 pub fn run_batch(
     cases: &[BatchCase],
     duration: f64,
@@ -332,6 +333,40 @@ mod tests {
         let beside = beside.remove(1).unwrap();
         assert_eq!(alone.trace.state, beside.trace.state);
         assert_eq!(alone.trace.output, beside.trace.output);
+    }
+
+    /// Lanes whose γ is not a half-integer (the general `exp(γ ln|s|)`), each with its own
+    /// mass: every case its single run, bit for bit; a batch mixing γ forms runs them one at a
+    /// time, with the same results.
+    #[test]
+    fn general_gamma_lanes_are_their_single_runs() {
+        let (duration, h) = (1.0, 1e-3);
+        let scn = Scenario {
+            duration,
+            ..Scenario::comparison()
+        };
+        let mut p = PpasmcParams::PAPER;
+        p.reaching_law.gamma = 1.25;
+        let cases: Vec<BatchCase> = [1.0, 0.95, 1.05, 1.1]
+            .iter()
+            .map(|f| {
+                let mut s = scn;
+                s.plant.m *= f;
+                BatchCase::of(&s, p)
+            })
+            .collect();
+        let mut mixed = cases.clone();
+        mixed[2].controller.reaching_law.gamma = 1.5;
+        for batch in [&cases, &mixed] {
+            for (c, run) in batch.iter().zip(run_batch(batch, duration, h)) {
+                let run = run.unwrap();
+                let single =
+                    scenario::run(&c.scenario(duration, h), Ppasmc::new(c.controller).unwrap())
+                        .unwrap();
+                assert_eq!(run.trace.state, single.trace.state);
+                assert_eq!(run.trace.output, single.trace.output);
+            }
+        }
     }
 
     #[test]

@@ -20,6 +20,7 @@
 //! | [`tanh`] | `−t/(2 + t)`, `t = expm1(−2|x|)` | 3 ulp |
 //! | [`pow_pos`] | `exp(y ln a)` | (2 + 2|y ln a|) ulp: the rounding of `ln a` is amplified by `y ln a` |
 //! | [`sin_cos_near`] | `sin(a + δ)`, `cos(a + δ)` from glibc's `sin a`, `cos a` by the addition theorem with Taylor polynomials of `sin δ` (to δ⁹) and `cos δ − 1` (to δ¹⁰), `|δ| ≤` [`NEAR`] (truncation < 3e-18 relative) | 0.5 ulp of 1 (absolute 1.1e-16) |
+//! | [`sin_cos_tight`] | the same with `sin δ` to δ⁷ and `cos δ − 1` to δ⁶, `|δ| ≤` [`TIGHT`] (truncation < 1e-19 absolute) | 0.5 ulp of 1 |
 //!
 //! glibc's `exp`, `log`, `sin`, `cos` are themselves within 1 ulp of the exact values.
 //! The tests in this module measure these differences over random arguments.

@@ -75,6 +75,13 @@ pub(crate) fn cases() -> Vec<(String, Scenario, PpasmcParams)> {
         };
         v.push((format!("control step {} ms", h * 1e3), s, paper));
     }
+    // |s|^γ of eq. (20): the general `exp(γ ln|s|)` and an even half-integer (the default 1.5
+    // takes `|s|√|s|`).
+    for gamma in [1.25, 2.0] {
+        let mut p = paper;
+        p.reaching_law.gamma = gamma;
+        v.push((format!("reaching law gamma {gamma}"), base, p));
+    }
     v.into_iter()
         .map(|(n, s, p)| {
             let p = PpasmcParams {
