@@ -231,7 +231,7 @@ fn run_loop<C: Controller>(
         let x = *plant.state();
         let r = scn.reference.at(t);
         let sample = evaluate(&ctrl, t, &x, &r, reference);
-        let y = *C::output_of(&sample);
+        let y = C::output_of(&sample);
         if let Err(reason) = sane_command(&y.command) {
             outcome = Outcome::Stopped { t, reason };
             break;
@@ -246,7 +246,7 @@ fn run_loop<C: Controller>(
         tr.t.push(t);
         tr.state.push(x);
         tr.reference.push(r);
-        tr.output.push(y);
+        tr.output.push(*y);
         tr.applied.push(*plant.applied());
         tr.disturbance.push(plant.disturbance());
         ctrl.commit(t, h, &sample);

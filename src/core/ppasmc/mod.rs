@@ -417,7 +417,7 @@ impl std::ops::Deref for LaneCache {
 }
 
 /// Everything one channel computes at a sample.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct ChannelEval {
     u: f64,
     e1: f64,
@@ -867,7 +867,8 @@ impl Ppasmc {
             *d = [r.pos[i], r.vel[i], r.acc[i]];
         }
         desired[5] = r.psi;
-        let mut ch = [None; 6];
+        // Every channel is written: A and B together are the six.
+        let mut ch = [ChannelEval::default(); 6];
         let (lanes_a, lanes_b) = self.lanes.get_or_init(|| {
             let p = &self.params;
             let no = "one controller's options agree";
@@ -882,11 +883,7 @@ impl Ppasmc {
             }
         }
         self.lanes(lanes_a, A, beta, x1, x2, &desired, &e1_0, f, &mut ch);
-        let u_pos = Vector3::new(
-            ch[0].map_or(0.0, |c: ChannelEval| c.u),
-            ch[1].map_or(0.0, |c| c.u),
-            ch[2].map_or(0.0, |c| c.u),
-        );
+        let u_pos = Vector3::new(ch[0].u, ch[1].u, ch[2].u);
         let attitude =
             cascade::attitude_from_forces_fast(&u_pos, r.psi[0], lp.uz_min_fraction * lp.m * lp.g);
         let raw = [attitude.phi_d, attitude.theta_d];
@@ -898,7 +895,6 @@ impl Ppasmc {
             }
         }
         self.lanes(lanes_b, B, beta, x1, x2, &desired, &e1_0, f, &mut ch);
-        let ch = ch.map(|c| c.expect("both stages evaluate every channel"));
         let cas = cascade_of(&ch, attitude, u_pos, desired);
         (ch, cas, e1_0)
     }
@@ -1029,7 +1025,7 @@ impl Ppasmc {
         desired: &[[f64; 3]; 6],
         e1_0: &[f64; 6],
         f: Vector6<f64>,
-        out: &mut [Option<ChannelEval>; 6],
+        out: &mut [ChannelEval; 6],
     ) {
         use crate::core::fastmath::V;
         fn lane<const N: usize>(idx: [usize; N], f: impl Fn(usize) -> f64) -> V<N> {
@@ -1051,7 +1047,7 @@ impl Ppasmc {
         };
         let e = lanes::channels(lp, &inputs);
         for (k, &i) in idx.iter().enumerate() {
-            out[i] = Some(e.lane(k));
+            out[i] = e.lane(k);
         }
     }
 
