@@ -64,8 +64,9 @@ impl BatchCase {
 /// Runs every case as [`scenario::run`] would, [`LANES`] at a time; a last, incomplete group
 /// is filled with copies of its last case (computed and dropped), and a group whose cases
 /// cannot share lanes (different RBF node counts or inputs, χ forms, compensation
-/// denominators, ρ_c guards, γ forms (half-integer or not, [`LaneParams`]), or substep lengths)
-/// runs one case at a time. One result per case.
+/// denominators, ρ_c guards, γ forms (half-integer or not), RBF hidden-layer forms (recurrence
+/// or, for very narrow widths, direct: [`LaneParams`]), or substep lengths) runs one case at a
+/// time. One result per case.
 pub fn run_batch(
     cases: &[BatchCase],
     duration: f64,

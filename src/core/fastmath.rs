@@ -331,7 +331,7 @@ fn pow2<const N: usize>(m: V<N>) -> V<N> {
 
 /// `Σ c[k] x^k` by Estrin's scheme (shorter dependency chains than Horner's; for the
 /// polynomials here, whose terms fall off fast, the same error to within an ulp). Written out
-/// for K = 4, 5, 10, 12 so that every term stays in registers.
+/// for K = 3, 4, 5, 10, 12 so that every term stays in registers.
 #[inline(always)]
 fn estrin<const N: usize, const K: usize>(x: V<N>, c: &[f64; K]) -> V<N> {
     let p = |i: usize| x.mul_add(V::splat(c[i + 1]), V::splat(c[i]));

@@ -8,8 +8,9 @@
 //! except where noted: `a` of eq. (13) as `1/(ρ(1 + b)(1 − b))` (one division instead of
 //! three); `1/ρ`, `1/(1 − |b|)`, `−1/(2 width²)`, `l/n^{1−Δ}` and `1/g` (m or I) once and
 //! multiplied by; `tanh(w)` and `e^{−2|w|}` of `ln cosh w` from one `expm1`; `|e|^{p/q}` and
-//! χ(s) as `exp(y ln x)` with `ln|s|` shared by `|s|^γ` and χ; `|s|^γ` as `|s|^k √|s|` where
-//! γ is a half-integer ([`half_integer_pow`]); the RBF nodes by [`rbf_hidden`]'s recurrence.
+//! χ(s) as `exp(y ln x)`; `|s|^γ` as `|s|^k √|s|` where γ is a half-integer
+//! ([`half_integer_pow`]), as `exp(γ ln|s|)` with χ's `ln|s|` otherwise; the RBF nodes by
+//! [`rbf_hidden`]'s recurrence.
 
 use super::envelope::{CompensationDenominator, RhoCGuard};
 use super::observer::{RbfInput, MAX_NODES};
@@ -39,8 +40,7 @@ pub struct LaneParams<const N: usize> {
     centre: [V<N>; MAX_NODES],
     /// −1/(2 width²).
     neg_inv_w2: V<N>,
-    /// Whether the nodes' Gaussians come from the first by [`rbf_hidden`]'s recurrence (3 or
-    /// more nodes).
+    /// [`recurrence`] of the lanes' parameters.
     recurrence: bool,
     /// Δ/width², Δ the spacing of the centres.
     rbf_slope: V<N>,
@@ -82,6 +82,7 @@ impl<const N: usize> LaneParams<N> {
                 && p.reaching_law.chi == p0.reaching_law.chi
                 && p.rho_c_guard == p0.rho_c_guard
                 && halves(p.reaching_law.gamma) == halves(p0.reaching_law.gamma)
+                && recurrence(p) == recurrence(p0)
         });
         if !same {
             return None;
@@ -90,7 +91,6 @@ impl<const N: usize> LaneParams<N> {
             V(std::array::from_fn(|k| f(params[k], channel[k])))
         };
         let nodes = p0.rbf.nodes;
-        let spacing = |p: &PpasmcParams| 2.0 * p.rbf.centre_span / (p.rbf.nodes.max(2) - 1) as f64;
         Some(LaneParams {
             rho_0: lane(&|p, i| p.rho_0[i]),
             rho_inf: lane(&|p, i| p.rho_inf[i]),
@@ -108,21 +108,24 @@ impl<const N: usize> LaneParams<N> {
             nodes,
             centre: std::array::from_fn(|j| {
                 lane(&|p, _| {
-                    let (span, n) = (p.rbf.centre_span, p.rbf.nodes);
-                    if n == 1 || j >= n {
-                        0.0
+                    if j < p.rbf.nodes {
+                        p.rbf.centre(j)
                     } else {
-                        -span + 2.0 * span * j as f64 / (n - 1) as f64
+                        0.0
                     }
                 })
             }),
             neg_inv_w2: lane(&|p, _| -1.0 / (2.0 * p.rbf.width * p.rbf.width)),
-            recurrence: nodes >= 3,
-            rbf_slope: lane(&|p, _| spacing(p) / (p.rbf.width * p.rbf.width)),
+            recurrence: recurrence(p0),
+            rbf_slope: lane(&|p, _| p.rbf.spacing() / (p.rbf.width * p.rbf.width)),
             rbf_q: std::array::from_fn(|j| {
                 lane(&|p, _| {
-                    let (d, w) = (spacing(p), p.rbf.width);
-                    (-d * d * (2.0 * j as f64 - 1.0) / (w * w)).exp()
+                    let (d, w) = (p.rbf.spacing(), p.rbf.width);
+                    if j == 0 {
+                        1.0 // unused
+                    } else {
+                        (-d * d * (2.0 * j as f64 - 1.0) / (w * w)).exp()
+                    }
                 })
             }),
             input: p0.rbf.input,
@@ -360,7 +363,7 @@ pub fn channels<const N: usize>(p: &LaneParams<N>, x: &LaneInputs<N>) -> LaneEva
 }
 
 /// The hidden layer of eq. (15), `h_j = exp(−|x − c_j|²/(2 width²))` with `c_j = c_0 + jΔ` on
-/// both inputs. With 3 or more nodes from two exponentials: the exponents differ by
+/// both inputs. Where [`recurrence`] holds, from two exponentials: the exponents differ by
 /// `E_j − E_{j−1} = Δ(a + b)/width² − Δ²(2j − 1)/width²` (a, b: the inputs less `c_0`), so
 /// `h_j = h_{j−1} · R · q_j` with `R = e^{Δ(a + b)/width²}`. A lane whose exponents leave
 /// [−700, 0] at the end nodes (where `h_j` could be subnormal) or whose `R` could overflow
@@ -399,6 +402,14 @@ fn rbf_hidden<const N: usize>(p: &LaneParams<N>, xr: [V<N>; 2]) -> [V<N>; MAX_NO
         }
     }
     h
+}
+
+/// Whether [`rbf_hidden`] takes its recurrence for these parameters: 3 or more nodes, and
+/// every `q_j` normal (Δ²(2j − 1)/width² ≤ 600 at the last node; a narrower width takes the
+/// direct exponentials). Lanes must agree on it, so that a case's bits are its own.
+fn recurrence(p: &PpasmcParams) -> bool {
+    let (n, d, w) = (p.rbf.nodes, p.rbf.spacing(), p.rbf.width);
+    n >= 3 && d * d * (2.0 * n as f64 - 3.0) / (w * w) <= 600.0
 }
 
 /// Largest `k` for which γ = k/2 takes [`half_integer_pow`].
@@ -452,7 +463,14 @@ mod tests {
             (seed >> 11) as f64 / (1u64 << 53) as f64
         };
         let mut worst = 0.0f64;
-        for (nodes, span, width) in [(5, 1.0, 1.0), (3, 2.0, 0.5), (4, 0.3, 2.0), (2, 1.0, 1.0)] {
+        // (5, 1.0, 0.02): q_j would underflow, the direct exponentials.
+        for (nodes, span, width) in [
+            (5, 1.0, 1.0),
+            (3, 2.0, 0.5),
+            (4, 0.3, 2.0),
+            (2, 1.0, 1.0),
+            (5, 1.0, 0.02),
+        ] {
             p.rbf.nodes = nodes;
             p.rbf.centre_span = span;
             p.rbf.width = width;
@@ -505,6 +523,21 @@ mod tests {
             }
         }
         eprintln!("rbf_hidden: at most {worst} of its error bound from the direct exponentials");
+        // Where q_2 = e^{−900} underflows although every exponent is within [−700, 0]: three
+        // nodes Δ = √300 apart, width 1, both inputs 12 beyond the first centre (E = −144,
+        // −28.3, −512.6). Without the check of `recurrence`, h_2 = 0; the direct value is 2.4e-223.
+        p.rbf.nodes = 3;
+        p.rbf.centre_span = 300f64.sqrt();
+        p.rbf.width = 1.0;
+        let x = -p.rbf.centre_span + 12.0;
+        let h = rbf_hidden(&lane_params::<1>(&p), [V([x]), V([x])]);
+        let c = p.rbf.centre(2);
+        let direct = (-((x - c) * (x - c) * 2.0) / 2.0).exp();
+        assert!(
+            rel_ulps(h[2].0[0], direct) <= 2000.0,
+            "{} against {direct}",
+            h[2].0[0]
+        );
     }
 
     #[test]

@@ -69,11 +69,20 @@ impl RbfParams {
     }
 
     /// Centre of node j (both input dimensions).
-    fn centre(&self, j: usize) -> f64 {
+    pub(crate) fn centre(&self, j: usize) -> f64 {
         if self.nodes == 1 {
             0.0
         } else {
             -self.centre_span + 2.0 * self.centre_span * j as f64 / (self.nodes - 1) as f64
+        }
+    }
+
+    /// Δ, the distance between neighbouring centres (0 for one node).
+    pub(crate) fn spacing(&self) -> f64 {
+        if self.nodes == 1 {
+            0.0
+        } else {
+            2.0 * self.centre_span / (self.nodes - 1) as f64
         }
     }
 
