@@ -73,6 +73,26 @@ pub(crate) fn force_avx2(on: bool) {
 #[repr(transparent)]
 pub struct V<const N: usize>(pub [f64; N]);
 
+/// The arithmetic of the polynomials: [`V<N>`], and the plant's one-register rows in its
+/// AVX2 version. Each operation is the same IEEE operation on every lane.
+pub trait Simd: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> {
+    /// `x` on every lane.
+    fn splat(x: f64) -> Self;
+    /// `self·b + c` rounded once, lane by lane.
+    fn mul_add(self, b: Self, c: Self) -> Self;
+}
+
+impl<const N: usize> Simd for V<N> {
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        V::splat(x)
+    }
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        V::mul_add(self, b, c)
+    }
+}
+
 /// `N` lane masks (all bits set: true), the result of a lane-wise comparison.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[repr(transparent)]
@@ -333,15 +353,15 @@ fn pow2<const N: usize>(m: V<N>) -> V<N> {
 /// polynomials here, whose terms fall off fast, the same error to within an ulp). Written out
 /// for K = 3, 4, 5, 10, 12 so that every term stays in registers.
 #[inline(always)]
-fn estrin<const N: usize, const K: usize>(x: V<N>, c: &[f64; K]) -> V<N> {
-    let p = |i: usize| x.mul_add(V::splat(c[i + 1]), V::splat(c[i]));
+fn estrin<T: Simd, const K: usize>(x: T, c: &[f64; K]) -> T {
+    let p = |i: usize| x.mul_add(T::splat(c[i + 1]), T::splat(c[i]));
     let x2 = x * x;
     match K {
-        3 => x2.mul_add(V::splat(c[2]), p(0)),
+        3 => x2.mul_add(T::splat(c[2]), p(0)),
         4 => p(2).mul_add(x2, p(0)),
         5 => {
             let x4 = x2 * x2;
-            x4.mul_add(V::splat(c[4]), p(2).mul_add(x2, p(0)))
+            x4.mul_add(T::splat(c[4]), p(2).mul_add(x2, p(0)))
         }
         10 => {
             let (x4, x8) = (x2 * x2, (x2 * x2) * (x2 * x2));
@@ -494,7 +514,7 @@ pub const NEAR: f64 = 0.1;
 /// `(sin δ, cos δ − 1)` for |δ| ≤ [`NEAR`]: Taylor polynomials to δ⁹ and δ¹⁰ (truncation
 /// δ¹¹/11! < 3e-18 relative and δ¹²/12! < 5e-19 relative).
 #[inline(always)]
-pub fn sin_cosm1_small<const N: usize>(d: V<N>) -> (V<N>, V<N>) {
+pub fn sin_cosm1_small<T: Simd>(d: T) -> (T, T) {
     let z = d * d;
     let s = d + d
         * z
@@ -518,7 +538,7 @@ pub fn sin_cosm1_small<const N: usize>(d: V<N>) -> (V<N>, V<N>) {
 /// `(sin(a + δ), cos(a + δ))` from `(sin a, cos a)` for |δ| ≤ [`NEAR`] (addition theorem):
 /// `sin a + (sin a (cos δ − 1) + cos a sin δ)`, `cos a + (cos a (cos δ − 1) − sin a sin δ)`.
 #[inline(always)]
-pub fn sin_cos_near<const N: usize>(sa: V<N>, ca: V<N>, d: V<N>) -> (V<N>, V<N>) {
+pub fn sin_cos_near<T: Simd>(sa: T, ca: T, d: T) -> (T, T) {
     addition(sa, ca, sin_cosm1_small(d))
 }
 
@@ -528,7 +548,7 @@ pub const TIGHT: f64 = 1.0 / 64.0;
 /// `(sin δ, cos δ − 1)` for |δ| ≤ [`TIGHT`]: Taylor polynomials to δ⁷ and δ⁶ (truncation
 /// δ⁹/9! < 2e-22 and δ⁸/8! < 9e-20, absolute).
 #[inline(always)]
-pub fn sin_cosm1_tight<const N: usize>(d: V<N>) -> (V<N>, V<N>) {
+pub fn sin_cosm1_tight<T: Simd>(d: T) -> (T, T) {
     let z = d * d;
     let s = d + d * z * estrin(z, &[-1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0]);
     let c = z * estrin(z, &[-0.5, 1.0 / 24.0, -1.0 / 720.0]);
@@ -537,12 +557,12 @@ pub fn sin_cosm1_tight<const N: usize>(d: V<N>) -> (V<N>, V<N>) {
 
 /// [`sin_cos_near`] for |δ| ≤ [`TIGHT`], with [`sin_cosm1_tight`].
 #[inline(always)]
-pub fn sin_cos_tight<const N: usize>(sa: V<N>, ca: V<N>, d: V<N>) -> (V<N>, V<N>) {
+pub fn sin_cos_tight<T: Simd>(sa: T, ca: T, d: T) -> (T, T) {
     addition(sa, ca, sin_cosm1_tight(d))
 }
 
 #[inline(always)]
-fn addition<const N: usize>(sa: V<N>, ca: V<N>, (sd, cm1): (V<N>, V<N>)) -> (V<N>, V<N>) {
+fn addition<T: Simd>(sa: T, ca: T, (sd, cm1): (T, T)) -> (T, T) {
     (sa + (sa * cm1 + ca * sd), ca + (ca * cm1 - sa * sd))
 }
 

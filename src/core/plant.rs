@@ -562,8 +562,9 @@ pub fn advance_lanes<const N: usize>(
 
 /// One plant over one step, its state in 4-wide rows (x, y, z, ·), (φ, θ, ψ, ·), ...: the
 /// three angles' sines and cosines on one register, the RK4 updates on rows. The same
-/// operations on each element as [`advance_lanes`] (with AVX2 where the CPU has it: the same
-/// results). Returns the state at `t + h` and the disturbance at `t`.
+/// operations on each element as [`advance_lanes`] (with AVX2 where the CPU has it, on
+/// [`avx::F64x4`] registers: the same results). Returns the state at `t + h` and the
+/// disturbance at `t`.
 fn advance_one(
     held: &HeldLanes<1>,
     dist: &DisturbanceLanes<1>,
@@ -578,7 +579,7 @@ fn advance_one(
         // function is compiled for.
         return unsafe { advance_one_avx2(held, dist, t, h, n, s) };
     }
-    advance_rows(held, dist, t, h, n, s)
+    advance_rows::<V<4>>(held, dist, t, h, n, s)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -591,20 +592,144 @@ fn advance_one_avx2(
     n: usize,
     s: &QuadState,
 ) -> (QuadState, f64) {
-    advance_rows(held, dist, t, h, n, s)
+    advance_rows::<avx::F64x4>(held, dist, t, h, n, s)
+}
+
+/// A row of four doubles for [`advance_rows`]: [`V<4>`], or one AVX register
+/// ([`avx::F64x4`]) in the AVX2 version. LLVM packs `V<4>`'s lanes as it sees fit (for these
+/// rows, mostly two to an `xmm` register and one alone); the register type keeps them
+/// four to a `ymm`.
+trait Row: fastmath::Simd {
+    fn from_array(a: [f64; 4]) -> Self;
+    fn to_array(self) -> [f64; 4];
+    /// Whether |lane| ≤ `lim` on all four lanes (false on NaN).
+    fn abs_le_all(self, lim: f64) -> bool;
+    /// The factors of the gyroscopic terms of eq. (1) from the rates (φ̇, θ̇, ψ̇, ·):
+    /// (θ̇, φ̇, φ̇, 0) and (ψ̇, ψ̇, θ̇, 0).
+    fn gyro_factors(self) -> (Self, Self);
+    #[inline(always)]
+    fn map(self, f: fn(f64) -> f64) -> Self {
+        Self::from_array(self.to_array().map(f))
+    }
+}
+
+impl Row for V<4> {
+    #[inline(always)]
+    fn from_array(a: [f64; 4]) -> Self {
+        V(a)
+    }
+    #[inline(always)]
+    fn to_array(self) -> [f64; 4] {
+        self.0
+    }
+    #[inline(always)]
+    fn abs_le_all(self, lim: f64) -> bool {
+        self.abs().le(V::splat(lim)).all()
+    }
+    #[inline(always)]
+    fn gyro_factors(self) -> (Self, Self) {
+        let [dphi, dth, dpsi, _] = self.0;
+        (V([dth, dphi, dphi, 0.0]), V([dpsi, dpsi, dth, 0.0]))
+    }
+}
+
+/// One AVX register of four doubles for the plant's AVX2 version.
+#[cfg(target_arch = "x86_64")]
+mod avx {
+    use std::arch::x86_64::*;
+    use std::ops::{Add, Mul, Sub};
+
+    /// Four doubles in one `ymm` register. Only [`super::advance_one_avx2`] makes them, which
+    /// runs only where the CPU has AVX2 and FMA.
+    #[derive(Clone, Copy)]
+    pub(super) struct F64x4(__m256d);
+
+    /// An AVX2/FMA intrinsic. SAFETY (every use): an [`F64x4`] exists only inside
+    /// [`super::advance_one_avx2`], which is called only where `fastmath::avx2()` found AVX2
+    /// and FMA; the intrinsics used take no pointers.
+    macro_rules! avx {
+        ($e:expr) => {
+            unsafe { $e }
+        };
+    }
+
+    impl Add for F64x4 {
+        type Output = F64x4;
+        #[inline(always)]
+        fn add(self, o: F64x4) -> F64x4 {
+            F64x4(avx!(_mm256_add_pd(self.0, o.0)))
+        }
+    }
+    impl Sub for F64x4 {
+        type Output = F64x4;
+        #[inline(always)]
+        fn sub(self, o: F64x4) -> F64x4 {
+            F64x4(avx!(_mm256_sub_pd(self.0, o.0)))
+        }
+    }
+    impl Mul for F64x4 {
+        type Output = F64x4;
+        #[inline(always)]
+        fn mul(self, o: F64x4) -> F64x4 {
+            F64x4(avx!(_mm256_mul_pd(self.0, o.0)))
+        }
+    }
+    impl crate::core::fastmath::Simd for F64x4 {
+        #[inline(always)]
+        fn splat(x: f64) -> Self {
+            F64x4(avx!(_mm256_set1_pd(x)))
+        }
+        #[inline(always)]
+        fn mul_add(self, b: Self, c: Self) -> Self {
+            F64x4(avx!(_mm256_fmadd_pd(self.0, b.0, c.0)))
+        }
+    }
+    impl super::Row for F64x4 {
+        #[inline(always)]
+        fn from_array(a: [f64; 4]) -> Self {
+            F64x4(avx!(_mm256_setr_pd(a[0], a[1], a[2], a[3])))
+        }
+        #[inline(always)]
+        fn to_array(self) -> [f64; 4] {
+            let mut a = [0.0; 4];
+            // SAFETY: as `avx!`; `a` holds the four doubles the unaligned store writes.
+            unsafe { _mm256_storeu_pd(a.as_mut_ptr(), self.0) };
+            a
+        }
+        #[inline(always)]
+        fn abs_le_all(self, lim: f64) -> bool {
+            avx!({
+                let abs = _mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0);
+                _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_LE_OQ>(abs, _mm256_set1_pd(lim))) == 0b1111
+            })
+        }
+        #[inline(always)]
+        fn gyro_factors(self) -> (Self, Self) {
+            avx!({
+                let zero = _mm256_setzero_pd();
+                // lanes (1, 0, 0, ·) and (2, 2, 1, ·), lane 3 zero
+                let a = _mm256_permute4x64_pd::<0b11_00_00_01>(self.0);
+                let b = _mm256_permute4x64_pd::<0b11_01_10_10>(self.0);
+                (
+                    F64x4(_mm256_blend_pd::<0b1000>(a, zero)),
+                    F64x4(_mm256_blend_pd::<0b1000>(b, zero)),
+                )
+            })
+        }
+    }
 }
 
 /// A plant state as four rows of four lanes (the last lane unused).
 #[derive(Clone, Copy)]
-struct Rows {
-    pos: V<4>,
-    att: V<4>,
-    vel: V<4>,
-    rate: V<4>,
+struct Rows<R> {
+    pos: R,
+    att: R,
+    vel: R,
+    rate: R,
 }
 
 #[inline(always)]
-fn advance_rows(
+fn advance_rows<R: Row>(
     held: &HeldLanes<1>,
     dist: &DisturbanceLanes<1>,
     t: f64,
@@ -612,9 +737,18 @@ fn advance_rows(
     n: usize,
     s: &QuadState,
 ) -> (QuadState, f64) {
-    let row = |v: &Vector3<f64>| V([v.x, v.y, v.z, 0.0]);
+    // functions, not closures (see `rk4_rows`)
+    #[inline(always)]
+    fn row<R: Row>(v: &Vector3<f64>) -> R {
+        R::from_array([v.x, v.y, v.z, 0.0])
+    }
+    #[inline(always)]
+    fn vector<R: Row>(r: R) -> Vector3<f64> {
+        let [x, y, z, _] = r.to_array();
+        Vector3::new(x, y, z)
+    }
     let mut x = Rows {
-        pos: row(&s.pos),
+        pos: row::<R>(&s.pos),
         att: row(&s.att),
         vel: row(&s.vel),
         rate: row(&s.rate),
@@ -627,8 +761,8 @@ fn advance_rows(
     let p = RowParams {
         a: held.thrust_accel.0[0],
         g: held.g.0[0],
-        gyro: V([held.gyro[0].0[0], held.gyro[1].0[0], held.gyro[2].0[0], 0.0]),
-        torque: V([
+        gyro: R::from_array([held.gyro[0].0[0], held.gyro[1].0[0], held.gyro[2].0[0], 0.0]),
+        torque: R::from_array([
             held.torque_accel[0].0[0],
             held.torque_accel[1].0[0],
             held.torque_accel[2].0[0],
@@ -672,76 +806,82 @@ fn advance_rows(
             d_start = d[2];
         }
     }
-    let v = |r: V<4>| Vector3::new(r.0[0], r.0[1], r.0[2]);
     let out = QuadState {
-        pos: v(x.pos),
-        att: v(x.att),
-        vel: v(x.vel),
-        rate: v(x.rate),
+        pos: vector(x.pos),
+        att: vector(x.att),
+        vel: vector(x.vel),
+        rate: vector(x.rate),
     };
     (out, d_t)
 }
 
-struct RowParams {
+struct RowParams<R> {
     a: f64,
     g: f64,
-    gyro: V<4>,
-    torque: V<4>,
-    a0: V<4>,
-    sin0: V<4>,
-    cos0: V<4>,
+    gyro: R,
+    torque: R,
+    a0: R,
+    sin0: R,
+    cos0: R,
 }
 
 /// Eq. (1) on rows (the order of operations of [`Held::rhs`] on each element).
 #[inline(always)]
-fn rhs_rows(p: &RowParams, d: f64, s: &Rows) -> Rows {
+fn rhs_rows<R: Row>(p: &RowParams<R>, d: f64, s: &Rows<R>) -> Rows<R> {
     let delta = s.att - p.a0;
-    let small = delta.abs();
-    let (sn, cs) = if small.le(V::splat(fastmath::TIGHT)).all() {
+    let (sn, cs) = if delta.abs_le_all(fastmath::TIGHT) {
         fastmath::sin_cos_tight(p.sin0, p.cos0, delta)
-    } else if small.le(V::splat(fastmath::NEAR)).all() {
+    } else if delta.abs_le_all(fastmath::NEAR) {
         fastmath::sin_cos_near(p.sin0, p.cos0, delta)
     } else {
         (s.att.map(f64::sin), s.att.map(f64::cos))
     };
-    let [sf, st, sp, _] = sn.0;
-    let [cf, ct, cp, _] = cs.0;
-    let [dphi, dth, dpsi, _] = s.rate.0;
+    let [sf, st, sp, _] = sn.to_array();
+    let [cf, ct, cp, _] = cs.to_array();
     let a = p.a;
-    let dv = V::splat(d);
+    let (r1, r2) = s.rate.gyro_factors();
     Rows {
         pos: s.vel,
         att: s.rate,
-        vel: V([
+        vel: R::from_array([
             a * (cf * st * cp + sf * sp) + d,
             a * (cf * st * sp - sf * cp) + d,
             a * cf * ct - p.g + d,
             0.0,
         ]),
-        rate: p.gyro * V([dth, dphi, dphi, 0.0]) * V([dpsi, dpsi, dth, 0.0]) + p.torque + dv,
+        rate: p.gyro * r1 * r2 + p.torque + R::splat(d),
     }
 }
 
 /// One RK4 substep on rows (the order of operations of [`Held::rk4`] on each element).
 #[inline(always)]
-fn rk4_rows(p: &RowParams, dt: f64, d: [f64; 3], s: &Rows) -> Rows {
-    let add = |a: &Rows, k: &Rows, c: f64| Rows {
-        pos: a.pos + k.pos * c,
-        att: a.att + k.att * c,
-        vel: a.vel + k.vel * c,
-        rate: a.rate + k.rate * c,
-    };
+fn rk4_rows<R: Row>(p: &RowParams<R>, dt: f64, d: [f64; 3], s: &Rows<R>) -> Rows<R> {
+    // `#[inline(always)]` functions, not closures: a closure is compiled without the AVX2
+    // version's features, and the intrinsics in it are then calls
+    #[inline(always)]
+    fn add<R: Row>(a: &Rows<R>, k: &Rows<R>, c: f64) -> Rows<R> {
+        let c = R::splat(c);
+        Rows {
+            pos: a.pos + k.pos * c,
+            att: a.att + k.att * c,
+            vel: a.vel + k.vel * c,
+            rate: a.rate + k.rate * c,
+        }
+    }
+    #[inline(always)]
+    fn comb<R: Row>(dt: f64, x: R, a: R, b: R, c: R, e: R) -> R {
+        let two = R::splat(2.0);
+        x + (a + two * b + two * c + e) * R::splat(dt / 6.0)
+    }
     let k1 = rhs_rows(p, d[0], s);
     let k2 = rhs_rows(p, d[1], &add(s, &k1, 0.5 * dt));
     let k3 = rhs_rows(p, d[1], &add(s, &k2, 0.5 * dt));
     let k4 = rhs_rows(p, d[2], &add(s, &k3, dt));
-    let comb =
-        |x: V<4>, a: V<4>, b: V<4>, c: V<4>, e: V<4>| x + (a + 2.0 * b + 2.0 * c + e) * (dt / 6.0);
     Rows {
-        pos: comb(s.pos, k1.pos, k2.pos, k3.pos, k4.pos),
-        att: comb(s.att, k1.att, k2.att, k3.att, k4.att),
-        vel: comb(s.vel, k1.vel, k2.vel, k3.vel, k4.vel),
-        rate: comb(s.rate, k1.rate, k2.rate, k3.rate, k4.rate),
+        pos: comb(dt, s.pos, k1.pos, k2.pos, k3.pos, k4.pos),
+        att: comb(dt, s.att, k1.att, k2.att, k3.att, k4.att),
+        vel: comb(dt, s.vel, k1.vel, k2.vel, k3.vel, k4.vel),
+        rate: comb(dt, s.rate, k1.rate, k2.rate, k3.rate, k4.rate),
     }
 }
 
