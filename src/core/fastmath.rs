@@ -93,6 +93,170 @@ impl<const N: usize> Simd for V<N> {
     }
 }
 
+/// The lane-wise operations of the transcendental functions and the PPASMC lanes: [`V<N>`],
+/// and [`avx::F64x4`] in the AVX2 versions (the same IEEE operation on every lane).
+pub trait Float:
+    Simd
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + AddAssign
+    + Add<f64, Output = Self>
+    + Sub<f64, Output = Self>
+    + Mul<f64, Output = Self>
+    + Div<f64, Output = Self>
+{
+    /// The result of a comparison.
+    type Mask: Mask;
+    fn abs(self) -> Self;
+    /// `|self|` with the sign of `s`.
+    fn copysign(self, s: Self) -> Self;
+    fn sqrt(self) -> Self;
+    /// Lane by lane `if m { a } else { b }`.
+    fn select(m: Self::Mask, a: Self, b: Self) -> Self;
+    /// `if x < lo { lo } else { x }` lane by lane (NaN stays NaN).
+    fn at_least(self, lo: f64) -> Self;
+    /// `if x > hi { hi } else { x }` lane by lane (NaN stays NaN).
+    fn at_most(self, hi: f64) -> Self;
+    fn lt(self, o: Self) -> Self::Mask;
+    fn le(self, o: Self) -> Self::Mask;
+    fn gt(self, o: Self) -> Self::Mask;
+    fn ge(self, o: Self) -> Self::Mask;
+    fn eq(self, o: Self) -> Self::Mask;
+    fn ne(self, o: Self) -> Self::Mask;
+    /// The bits `b << 52` (the exponent field of `2ᵐ` from `bits(m + 1023 + 2⁵²)`).
+    fn shl52(self) -> Self;
+    /// The bits `((b >> 52) & 0x7ff) | bits(2⁵²)`: 2⁵² plus the biased exponent.
+    fn exponent_field(self) -> Self;
+    /// The bits `(b & 0x000f_ffff_ffff_ffff) | bits(1.0)`: the mantissa in [1, 2).
+    fn mantissa_field(self) -> Self;
+    /// `f64::clamp` lane by lane (NaN stays NaN).
+    #[inline(always)]
+    fn clamp(self, lo: f64, hi: f64) -> Self {
+        self.at_least(lo).at_most(hi)
+    }
+    /// `f64::signum` lane by lane (±1 for ±0, NaN for NaN).
+    #[inline(always)]
+    fn signum(self) -> Self {
+        Self::splat(1.0).copysign(self).nan_from(self)
+    }
+    /// NaN wherever `x` is NaN.
+    #[inline(always)]
+    fn nan_from(self, x: Self) -> Self {
+        Self::select(x.ne(x), x, self)
+    }
+}
+
+/// Lane masks.
+pub trait Mask: Copy + BitAnd<Output = Self> + BitOr<Output = Self> + Not<Output = Self> {
+    fn all(self) -> bool;
+    fn any(self) -> bool;
+}
+
+/// A [`Float`] of `N` lanes, to and from [`V<N>`].
+pub trait Lanes<const N: usize>: Float {
+    fn load(v: V<N>) -> Self;
+    fn store(self) -> V<N>;
+    fn load_mask(m: M<N>) -> Self::Mask;
+    fn store_mask(m: Self::Mask) -> M<N>;
+}
+
+impl<const N: usize> Float for V<N> {
+    type Mask = M<N>;
+    #[inline(always)]
+    fn abs(self) -> Self {
+        V::abs(self)
+    }
+    #[inline(always)]
+    fn copysign(self, s: Self) -> Self {
+        V::copysign(self, s)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        V::sqrt(self)
+    }
+    #[inline(always)]
+    fn select(m: M<N>, a: Self, b: Self) -> Self {
+        V::select(m, a, b)
+    }
+    #[inline(always)]
+    fn at_least(self, lo: f64) -> Self {
+        V::at_least(self, lo)
+    }
+    #[inline(always)]
+    fn at_most(self, hi: f64) -> Self {
+        V::at_most(self, hi)
+    }
+    #[inline(always)]
+    fn lt(self, o: Self) -> M<N> {
+        V::lt(self, o)
+    }
+    #[inline(always)]
+    fn le(self, o: Self) -> M<N> {
+        V::le(self, o)
+    }
+    #[inline(always)]
+    fn gt(self, o: Self) -> M<N> {
+        V::gt(self, o)
+    }
+    #[inline(always)]
+    fn ge(self, o: Self) -> M<N> {
+        V::ge(self, o)
+    }
+    #[inline(always)]
+    fn eq(self, o: Self) -> M<N> {
+        V::eq(self, o)
+    }
+    #[inline(always)]
+    fn ne(self, o: Self) -> M<N> {
+        V::ne(self, o)
+    }
+    #[inline(always)]
+    fn shl52(self) -> Self {
+        V::from_bits(self.bits().map(|b| b << 52))
+    }
+    #[inline(always)]
+    fn exponent_field(self) -> Self {
+        V::from_bits(self.bits().map(|b| ((b >> 52) & 0x7ff) | TWO52.to_bits()))
+    }
+    #[inline(always)]
+    fn mantissa_field(self) -> Self {
+        V::from_bits(
+            self.bits()
+                .map(|b| (b & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000),
+        )
+    }
+}
+
+impl<const N: usize> Mask for M<N> {
+    #[inline(always)]
+    fn all(self) -> bool {
+        M::all(self)
+    }
+    #[inline(always)]
+    fn any(self) -> bool {
+        M::any(self)
+    }
+}
+
+impl<const N: usize> Lanes<N> for V<N> {
+    #[inline(always)]
+    fn load(v: V<N>) -> Self {
+        v
+    }
+    #[inline(always)]
+    fn store(self) -> V<N> {
+        self
+    }
+    #[inline(always)]
+    fn load_mask(m: M<N>) -> M<N> {
+        m
+    }
+    #[inline(always)]
+    fn store_mask(m: M<N>) -> M<N> {
+        m
+    }
+}
+
 /// `N` lane masks (all bits set: true), the result of a lane-wise comparison.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[repr(transparent)]
@@ -338,15 +502,14 @@ const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
 
 /// Round to the nearest integer (ties to even), |x| < 2⁵¹.
 #[inline(always)]
-fn round<const N: usize>(x: V<N>) -> V<N> {
+fn round<T: Float>(x: T) -> T {
     (x + ROUND) - ROUND
 }
 
 /// `2ᵐ` for integer-valued `m` in [−1022, 1023].
 #[inline(always)]
-fn pow2<const N: usize>(m: V<N>) -> V<N> {
-    let b = (m + (1023.0 + TWO52)).bits();
-    V::from_bits(b.map(|b| b << 52))
+fn pow2<T: Float>(m: T) -> T {
+    (m + (1023.0 + TWO52)).shl52()
 }
 
 /// `Σ c[k] x^k` by Estrin's scheme (shorter dependency chains than Horner's; for the
@@ -354,26 +517,30 @@ fn pow2<const N: usize>(m: V<N>) -> V<N> {
 /// for K = 3, 4, 5, 10, 12 so that every term stays in registers.
 #[inline(always)]
 fn estrin<T: Simd, const K: usize>(x: T, c: &[f64; K]) -> T {
-    let p = |i: usize| x.mul_add(T::splat(c[i + 1]), T::splat(c[i]));
+    // a function, not a closure: a closure is compiled without the AVX2 versions' features
+    #[inline(always)]
+    fn pair<T: Simd, const K: usize>(x: T, c: &[f64; K], i: usize) -> T {
+        x.mul_add(T::splat(c[i + 1]), T::splat(c[i]))
+    }
     let x2 = x * x;
     match K {
-        3 => x2.mul_add(T::splat(c[2]), p(0)),
-        4 => p(2).mul_add(x2, p(0)),
+        3 => x2.mul_add(T::splat(c[2]), pair(x, c, 0)),
+        4 => pair(x, c, 2).mul_add(x2, pair(x, c, 0)),
         5 => {
             let x4 = x2 * x2;
-            x4.mul_add(T::splat(c[4]), p(2).mul_add(x2, p(0)))
+            x4.mul_add(T::splat(c[4]), pair(x, c, 2).mul_add(x2, pair(x, c, 0)))
         }
         10 => {
             let (x4, x8) = (x2 * x2, (x2 * x2) * (x2 * x2));
-            let q0 = p(2).mul_add(x2, p(0));
-            let q1 = p(6).mul_add(x2, p(4));
-            p(8).mul_add(x8, q1.mul_add(x4, q0))
+            let q0 = pair(x, c, 2).mul_add(x2, pair(x, c, 0));
+            let q1 = pair(x, c, 6).mul_add(x2, pair(x, c, 4));
+            pair(x, c, 8).mul_add(x8, q1.mul_add(x4, q0))
         }
         12 => {
             let (x4, x8) = (x2 * x2, (x2 * x2) * (x2 * x2));
-            let q0 = p(2).mul_add(x2, p(0));
-            let q1 = p(6).mul_add(x2, p(4));
-            let q2 = p(10).mul_add(x2, p(8));
+            let q0 = pair(x, c, 2).mul_add(x2, pair(x, c, 0));
+            let q1 = pair(x, c, 6).mul_add(x2, pair(x, c, 4));
+            let q2 = pair(x, c, 10).mul_add(x2, pair(x, c, 8));
             q2.mul_add(x8, q1.mul_add(x4, q0))
         }
         _ => unreachable!("no Estrin scheme written for {K} terms"),
@@ -398,7 +565,7 @@ const EXP_C: [f64; 12] = [
 
 /// `n` and `e^r − 1` (`|r| ≤ ln2/2`) with `x = n ln 2 + r`.
 #[inline(always)]
-fn exp_reduced<const N: usize>(x: V<N>) -> (V<N>, V<N>) {
+fn exp_reduced<T: Float>(x: T) -> (T, T) {
     let n = round(x * INV_LN2);
     let r = (x - n * LN2_HI) - n * LN2_LO;
     // Truncation r¹⁴/14! < 5e-18 relative.
@@ -407,10 +574,10 @@ fn exp_reduced<const N: usize>(x: V<N>) -> (V<N>, V<N>) {
 
 /// `eˣ` lane by lane (≤ 1 ulp; 0 below −745.2, ∞ above 709.8, NaN for NaN).
 #[inline(always)]
-pub fn exp<const N: usize>(x: V<N>) -> V<N> {
+pub fn exp<T: Float>(x: T) -> T {
     let x = x.clamp(-746.0, 710.0);
     let (n, p) = exp_reduced(x);
-    let y = 1.0 + p;
+    let y = p + 1.0;
     // 2ⁿ = 2^n1 · 2^n2 with both factors normal for n in [−1077, 1025]: subnormal results
     // round once, large ones overflow to ∞.
     let n1 = round(n * 0.5 - 0.25);
@@ -420,7 +587,7 @@ pub fn exp<const N: usize>(x: V<N>) -> V<N> {
 
 /// `eˣ − 1` lane by lane (≤ 2 ulp, accurate near 0; −1 below −45, NaN for NaN).
 #[inline(always)]
-pub fn expm1<const N: usize>(x: V<N>) -> V<N> {
+pub fn expm1<T: Float>(x: T) -> T {
     let x = x.clamp(-45.0, 709.0);
     let (n, p) = exp_reduced(x);
     let s = pow2(n);
@@ -429,17 +596,17 @@ pub fn expm1<const N: usize>(x: V<N>) -> V<N> {
 
 /// `tanh x` lane by lane (≤ 3 ulp).
 #[inline(always)]
-pub fn tanh<const N: usize>(x: V<N>) -> V<N> {
+pub fn tanh<T: Float>(x: T) -> T {
     tanh_and_exp2(x).0
 }
 
 /// `tanh x` and `e^{−2|x|}` from one [`expm1`] (|x| beyond 40 is taken as 40: tanh is ±1 to
 /// double precision there, and `e^{−80}` is below an ulp of anything it is added to here).
 #[inline(always)]
-pub fn tanh_and_exp2<const N: usize>(x: V<N>) -> (V<N>, V<N>) {
+pub fn tanh_and_exp2<T: Float>(x: T) -> (T, T) {
     let a = x.abs().at_most(40.0);
-    let t = expm1(-2.0 * a);
-    ((-t / (2.0 + t)).copysign(x), 1.0 + t)
+    let t = expm1(a * -2.0);
+    ((-t / (t + 2.0)).copysign(x), t + 1.0)
 }
 
 /// 2/(2k + 1) for k = 1..=10.
@@ -458,53 +625,52 @@ const LN_C: [f64; 10] = [
 
 /// `ln x` lane by lane (≤ 1 ulp; −∞ at 0, NaN below 0 and for NaN, ∞ at ∞).
 #[inline(always)]
-pub fn ln<const N: usize>(x: V<N>) -> V<N> {
-    let tiny = x.lt(V::splat(f64::MIN_POSITIVE));
+pub fn ln<T: Float>(x: T) -> T {
+    let tiny = x.lt(T::splat(f64::MIN_POSITIVE));
     // Subnormals: scale by 2⁵⁴ first.
-    let xs = V::select(tiny, x * 18_014_398_509_481_984.0, x);
-    let ks = V::select(tiny, V::splat(-54.0), V::splat(0.0));
+    let xs = T::select(tiny, x * 18_014_398_509_481_984.0, x);
+    let ks = T::select(tiny, T::splat(-54.0), T::splat(0.0));
     let y = ln_core(xs, ks);
-    let y = V::select(x.eq(V::splat(f64::INFINITY)), x, y);
-    let y = V::select(x.eq(V::splat(0.0)), V::splat(f64::NEG_INFINITY), y);
-    V::select(x.ge(V::splat(0.0)), y, V::splat(f64::NAN))
+    let y = T::select(x.eq(T::splat(f64::INFINITY)), x, y);
+    let y = T::select(x.eq(T::splat(0.0)), T::splat(f64::NEG_INFINITY), y);
+    T::select(x.ge(T::splat(0.0)), y, T::splat(f64::NAN))
 }
 
 /// [`ln`] for positive normal finite `x` (NaN for NaN; anything else for other values).
 #[inline(always)]
-pub fn ln_normal<const N: usize>(x: V<N>) -> V<N> {
-    ln_core(x, V::splat(0.0)).nan_from(x)
+pub fn ln_normal<T: Float>(x: T) -> T {
+    ln_core(x, T::splat(0.0)).nan_from(x)
 }
 
 /// `ln x` of a positive normal `x`, plus `ks` ln 2.
 #[inline(always)]
-fn ln_core<const N: usize>(xs: V<N>, ks: V<N>) -> V<N> {
-    let b = xs.bits();
-    let e = V::<N>::from_bits(b.map(|b| ((b >> 52) & 0x7ff) | TWO52.to_bits())) - TWO52;
-    let m = V::<N>::from_bits(b.map(|b| (b & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000));
-    let big = m.gt(V::splat(std::f64::consts::SQRT_2));
-    let m = V::select(big, m * 0.5, m);
-    let k = (e - 1023.0 + ks) + V::select(big, V::splat(1.0), V::splat(0.0));
+fn ln_core<T: Float>(xs: T, ks: T) -> T {
+    let e = xs.exponent_field() - TWO52;
+    let m = xs.mantissa_field();
+    let big = m.gt(T::splat(std::f64::consts::SQRT_2));
+    let m = T::select(big, m * 0.5, m);
+    let k = (e - 1023.0 + ks) + T::select(big, T::splat(1.0), T::splat(0.0));
     let f = m - 1.0;
-    let s = f / (2.0 + f);
+    let s = f / (f + 2.0);
     let z = s * s;
     // Truncation z¹¹·2/23 over 2s: < 1e-18 relative (|s| ≤ 0.1716).
     let r = z * estrin(z, &LN_C);
-    let hfsq = 0.5 * f * f;
+    let hfsq = f * 0.5 * f;
     k * LN2_HI - ((hfsq - (s * (hfsq + r) + k * LN2_LO)) - f)
 }
 
 /// `ln(1 + e)` for `e ∈ [0, 1]` (≤ 2 ulp): `ln u` of the rounded `u = 1 + e`, corrected by
 /// the rounding error `(e − (u − 1))/u`.
 #[inline(always)]
-pub fn ln_1p_unit<const N: usize>(e: V<N>) -> V<N> {
-    let u = 1.0 + e;
+pub fn ln_1p_unit<T: Float>(e: T) -> T {
+    let u = e + 1.0;
     ln_normal(u) + (e - (u - 1.0)) / u
 }
 
 /// `aʸ` for `a ≥ 0`, `y > 0` as `exp(y ln a)` (0 at a = 0). Relative error
 /// ≤ (2 + 2|y ln a|) ulp: the rounding of `ln a` is amplified by `y ln a`.
 #[inline(always)]
-pub fn pow_pos<const N: usize>(a: V<N>, y: V<N>) -> V<N> {
+pub fn pow_pos<T: Float>(a: T, y: T) -> T {
     exp(y * ln(a))
 }
 
@@ -564,6 +730,233 @@ pub fn sin_cos_tight<T: Simd>(sa: T, ca: T, d: T) -> (T, T) {
 #[inline(always)]
 fn addition<T: Simd>(sa: T, ca: T, (sd, cm1): (T, T)) -> (T, T) {
     (sa + (sa * cm1 + ca * sd), ca + (ca * cm1 - sa * sd))
+}
+
+/// One AVX register of four doubles: the type the AVX2 versions of the plant's rows and the
+/// single run's four-channel PPASMC pass compute on. LLVM packs [`V<4>`]'s lanes as its
+/// vectoriser sees fit (for these kernels mostly two to an `xmm` register and one alone);
+/// this type keeps them four to a `ymm`. The same IEEE operation on each lane as `V<4>`.
+#[cfg(target_arch = "x86_64")]
+pub mod avx {
+    use super::{Float, Lanes, Mask, Simd, M, TWO52, V};
+    use std::arch::x86_64::*;
+    use std::ops::{Add, AddAssign, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
+
+    /// Four doubles in one `ymm` register. Only the AVX2 versions compute on them
+    /// (`plant::advance_one_avx2`, `Ppasmc::front_avx2`), which run only where
+    /// [`super::avx2`] found AVX2 and FMA.
+    #[derive(Clone, Copy)]
+    pub struct F64x4(__m256d);
+
+    /// Four lane masks in one `ymm` register (all bits set: true).
+    #[derive(Clone, Copy)]
+    pub struct M64x4(__m256d);
+
+    /// An AVX2/FMA intrinsic. SAFETY (every use): these intrinsics take no pointers, and an
+    /// [`F64x4`] or [`M64x4`] is computed on only in the AVX2 versions, which run only where
+    /// [`super::avx2`] found AVX2 and FMA.
+    macro_rules! avx {
+        ($e:expr) => {
+            unsafe { $e }
+        };
+    }
+
+    #[inline(always)]
+    fn splat(x: f64) -> __m256d {
+        avx!(_mm256_set1_pd(x))
+    }
+
+    macro_rules! binary {
+        ($tr:ident, $f:ident, $intr:ident) => {
+            impl $tr for F64x4 {
+                type Output = F64x4;
+                #[inline(always)]
+                fn $f(self, o: F64x4) -> F64x4 {
+                    F64x4(avx!($intr(self.0, o.0)))
+                }
+            }
+            impl $tr<f64> for F64x4 {
+                type Output = F64x4;
+                #[inline(always)]
+                fn $f(self, o: f64) -> F64x4 {
+                    F64x4(avx!($intr(self.0, splat(o))))
+                }
+            }
+        };
+    }
+    binary!(Add, add, _mm256_add_pd);
+    binary!(Sub, sub, _mm256_sub_pd);
+    binary!(Mul, mul, _mm256_mul_pd);
+    binary!(Div, div, _mm256_div_pd);
+
+    impl AddAssign for F64x4 {
+        #[inline(always)]
+        fn add_assign(&mut self, o: F64x4) {
+            *self = *self + o;
+        }
+    }
+    impl Neg for F64x4 {
+        type Output = F64x4;
+        #[inline(always)]
+        fn neg(self) -> F64x4 {
+            F64x4(avx!(_mm256_xor_pd(self.0, splat(-0.0))))
+        }
+    }
+
+    macro_rules! mask_op {
+        ($tr:ident, $f:ident, $intr:ident) => {
+            impl $tr for M64x4 {
+                type Output = M64x4;
+                #[inline(always)]
+                fn $f(self, o: M64x4) -> M64x4 {
+                    M64x4(avx!($intr(self.0, o.0)))
+                }
+            }
+        };
+    }
+    mask_op!(BitAnd, bitand, _mm256_and_pd);
+    mask_op!(BitOr, bitor, _mm256_or_pd);
+    impl Not for M64x4 {
+        type Output = M64x4;
+        #[inline(always)]
+        fn not(self) -> M64x4 {
+            M64x4(avx!(_mm256_xor_pd(
+                self.0,
+                _mm256_castsi256_pd(_mm256_set1_epi64x(-1))
+            )))
+        }
+    }
+    impl Mask for M64x4 {
+        #[inline(always)]
+        fn all(self) -> bool {
+            avx!(_mm256_movemask_pd(self.0)) == 0b1111
+        }
+        #[inline(always)]
+        fn any(self) -> bool {
+            avx!(_mm256_movemask_pd(self.0)) != 0
+        }
+    }
+
+    impl Simd for F64x4 {
+        #[inline(always)]
+        fn splat(x: f64) -> Self {
+            F64x4(splat(x))
+        }
+        #[inline(always)]
+        fn mul_add(self, b: Self, c: Self) -> Self {
+            F64x4(avx!(_mm256_fmadd_pd(self.0, b.0, c.0)))
+        }
+    }
+
+    macro_rules! compare {
+        ($name:ident, $pred:ident) => {
+            #[inline(always)]
+            fn $name(self, o: Self) -> M64x4 {
+                M64x4(avx!(_mm256_cmp_pd::<$pred>(self.0, o.0)))
+            }
+        };
+    }
+
+    impl Float for F64x4 {
+        type Mask = M64x4;
+        #[inline(always)]
+        fn abs(self) -> Self {
+            F64x4(avx!(_mm256_andnot_pd(splat(-0.0), self.0)))
+        }
+        #[inline(always)]
+        fn copysign(self, s: Self) -> Self {
+            let sign = splat(-0.0);
+            F64x4(avx!(_mm256_or_pd(
+                _mm256_andnot_pd(sign, self.0),
+                _mm256_and_pd(sign, s.0)
+            )))
+        }
+        #[inline(always)]
+        fn sqrt(self) -> Self {
+            F64x4(avx!(_mm256_sqrt_pd(self.0)))
+        }
+        #[inline(always)]
+        fn select(m: M64x4, a: Self, b: Self) -> Self {
+            F64x4(avx!(_mm256_blendv_pd(b.0, a.0, m.0)))
+        }
+        #[inline(always)]
+        fn at_least(self, lo: f64) -> Self {
+            // maxpd(lo, x) = lo > x ? lo : x (x where NaN)
+            F64x4(avx!(_mm256_max_pd(splat(lo), self.0)))
+        }
+        #[inline(always)]
+        fn at_most(self, hi: f64) -> Self {
+            // minpd(hi, x) = hi < x ? hi : x (x where NaN)
+            F64x4(avx!(_mm256_min_pd(splat(hi), self.0)))
+        }
+        compare!(lt, _CMP_LT_OQ);
+        compare!(le, _CMP_LE_OQ);
+        compare!(gt, _CMP_GT_OQ);
+        compare!(ge, _CMP_GE_OQ);
+        compare!(eq, _CMP_EQ_OQ);
+        compare!(ne, _CMP_NEQ_UQ);
+        #[inline(always)]
+        fn shl52(self) -> Self {
+            F64x4(avx!(_mm256_castsi256_pd(_mm256_slli_epi64::<52>(
+                _mm256_castpd_si256(self.0)
+            ))))
+        }
+        #[inline(always)]
+        fn exponent_field(self) -> Self {
+            F64x4(avx!(_mm256_castsi256_pd(_mm256_or_si256(
+                _mm256_and_si256(
+                    _mm256_srli_epi64::<52>(_mm256_castpd_si256(self.0)),
+                    _mm256_set1_epi64x(0x7ff)
+                ),
+                _mm256_set1_epi64x(TWO52.to_bits() as i64)
+            ))))
+        }
+        #[inline(always)]
+        fn mantissa_field(self) -> Self {
+            F64x4(avx!(_mm256_castsi256_pd(_mm256_or_si256(
+                _mm256_and_si256(
+                    _mm256_castpd_si256(self.0),
+                    _mm256_set1_epi64x(0x000f_ffff_ffff_ffff)
+                ),
+                _mm256_set1_epi64x(0x3ff0_0000_0000_0000)
+            ))))
+        }
+    }
+
+    impl Lanes<4> for F64x4 {
+        #[inline(always)]
+        fn load(v: V<4>) -> Self {
+            // SAFETY: [f64; 4] and __m256d have the same size, and every bit pattern is valid
+            // for both.
+            F64x4(unsafe { std::mem::transmute::<[f64; 4], __m256d>(v.0) })
+        }
+        #[inline(always)]
+        fn store(self) -> V<4> {
+            // SAFETY: as in `load`.
+            V(unsafe { std::mem::transmute::<__m256d, [f64; 4]>(self.0) })
+        }
+        #[inline(always)]
+        fn load_mask(m: M<4>) -> M64x4 {
+            // SAFETY: as in `load`.
+            M64x4(unsafe { std::mem::transmute::<[u64; 4], __m256d>(m.0) })
+        }
+        #[inline(always)]
+        fn store_mask(m: M64x4) -> M<4> {
+            // SAFETY: as in `load`.
+            M(unsafe { std::mem::transmute::<__m256d, [u64; 4]>(m.0) })
+        }
+    }
+
+    impl F64x4 {
+        /// Lanes `(i0, i1, i2, 0.0)` of `self`, `IMM` the `vpermpd` selector of i0..i2.
+        #[inline(always)]
+        pub fn permute_zero3<const IMM: i32>(self) -> Self {
+            F64x4(avx!(_mm256_blend_pd::<0b1000>(
+                _mm256_permute4x64_pd::<IMM>(self.0),
+                _mm256_setzero_pd()
+            )))
+        }
+    }
 }
 
 #[cfg(test)]

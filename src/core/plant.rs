@@ -3,7 +3,7 @@
 
 use super::disturbance::Disturbance;
 use super::error::{Check, ParamError};
-use super::fastmath::{self, M, V};
+use super::fastmath::{self, Float, Lanes, Mask, Simd, M, V};
 use super::types::{Command, QuadState, Saturation};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -563,7 +563,7 @@ pub fn advance_lanes<const N: usize>(
 /// One plant over one step, its state in 4-wide rows (x, y, z, ·), (φ, θ, ψ, ·), ...: the
 /// three angles' sines and cosines on one register, the RK4 updates on rows. The same
 /// operations on each element as [`advance_lanes`] (with AVX2 where the CPU has it, on
-/// [`avx::F64x4`] registers: the same results). Returns the state at `t + h` and the
+/// [`fastmath::avx::F64x4`] registers: the same results). Returns the state at `t + h` and the
 /// disturbance at `t`.
 fn advance_one(
     held: &HeldLanes<1>,
@@ -592,11 +592,11 @@ fn advance_one_avx2(
     n: usize,
     s: &QuadState,
 ) -> (QuadState, f64) {
-    advance_rows::<avx::F64x4>(held, dist, t, h, n, s)
+    advance_rows::<fastmath::avx::F64x4>(held, dist, t, h, n, s)
 }
 
 /// A row of four doubles for [`advance_rows`]: [`V<4>`], or one AVX register
-/// ([`avx::F64x4`]) in the AVX2 version. LLVM packs `V<4>`'s lanes as it sees fit (for these
+/// ([`fastmath::avx::F64x4`]) in the AVX2 version. LLVM packs `V<4>`'s lanes as it sees fit (for these
 /// rows, mostly two to an `xmm` register and one alone); the register type keeps them
 /// four to a `ymm`.
 trait Row: fastmath::Simd {
@@ -633,89 +633,27 @@ impl Row for V<4> {
     }
 }
 
-/// One AVX register of four doubles for the plant's AVX2 version.
 #[cfg(target_arch = "x86_64")]
-mod avx {
-    use std::arch::x86_64::*;
-    use std::ops::{Add, Mul, Sub};
-
-    /// Four doubles in one `ymm` register. Only [`super::advance_one_avx2`] makes them, which
-    /// runs only where the CPU has AVX2 and FMA.
-    #[derive(Clone, Copy)]
-    pub(super) struct F64x4(__m256d);
-
-    /// An AVX2/FMA intrinsic. SAFETY (every use): an [`F64x4`] exists only inside
-    /// [`super::advance_one_avx2`], which is called only where `fastmath::avx2()` found AVX2
-    /// and FMA; the intrinsics used take no pointers.
-    macro_rules! avx {
-        ($e:expr) => {
-            unsafe { $e }
-        };
+impl Row for fastmath::avx::F64x4 {
+    #[inline(always)]
+    fn from_array(a: [f64; 4]) -> Self {
+        Self::load(V(a))
     }
-
-    impl Add for F64x4 {
-        type Output = F64x4;
-        #[inline(always)]
-        fn add(self, o: F64x4) -> F64x4 {
-            F64x4(avx!(_mm256_add_pd(self.0, o.0)))
-        }
+    #[inline(always)]
+    fn to_array(self) -> [f64; 4] {
+        self.store().0
     }
-    impl Sub for F64x4 {
-        type Output = F64x4;
-        #[inline(always)]
-        fn sub(self, o: F64x4) -> F64x4 {
-            F64x4(avx!(_mm256_sub_pd(self.0, o.0)))
-        }
+    #[inline(always)]
+    fn abs_le_all(self, lim: f64) -> bool {
+        self.abs().le(Self::splat(lim)).all()
     }
-    impl Mul for F64x4 {
-        type Output = F64x4;
-        #[inline(always)]
-        fn mul(self, o: F64x4) -> F64x4 {
-            F64x4(avx!(_mm256_mul_pd(self.0, o.0)))
-        }
-    }
-    impl crate::core::fastmath::Simd for F64x4 {
-        #[inline(always)]
-        fn splat(x: f64) -> Self {
-            F64x4(avx!(_mm256_set1_pd(x)))
-        }
-        #[inline(always)]
-        fn mul_add(self, b: Self, c: Self) -> Self {
-            F64x4(avx!(_mm256_fmadd_pd(self.0, b.0, c.0)))
-        }
-    }
-    impl super::Row for F64x4 {
-        #[inline(always)]
-        fn from_array(a: [f64; 4]) -> Self {
-            F64x4(avx!(_mm256_setr_pd(a[0], a[1], a[2], a[3])))
-        }
-        #[inline(always)]
-        fn to_array(self) -> [f64; 4] {
-            let mut a = [0.0; 4];
-            // SAFETY: as `avx!`; `a` holds the four doubles the unaligned store writes.
-            unsafe { _mm256_storeu_pd(a.as_mut_ptr(), self.0) };
-            a
-        }
-        #[inline(always)]
-        fn abs_le_all(self, lim: f64) -> bool {
-            avx!({
-                let abs = _mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0);
-                _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_LE_OQ>(abs, _mm256_set1_pd(lim))) == 0b1111
-            })
-        }
-        #[inline(always)]
-        fn gyro_factors(self) -> (Self, Self) {
-            avx!({
-                let zero = _mm256_setzero_pd();
-                // lanes (1, 0, 0, ·) and (2, 2, 1, ·), lane 3 zero
-                let a = _mm256_permute4x64_pd::<0b11_00_00_01>(self.0);
-                let b = _mm256_permute4x64_pd::<0b11_01_10_10>(self.0);
-                (
-                    F64x4(_mm256_blend_pd::<0b1000>(a, zero)),
-                    F64x4(_mm256_blend_pd::<0b1000>(b, zero)),
-                )
-            })
-        }
+    #[inline(always)]
+    fn gyro_factors(self) -> (Self, Self) {
+        // lanes (1, 0, 0, ·) and (2, 2, 1, ·)
+        (
+            self.permute_zero3::<0b11_00_00_01>(),
+            self.permute_zero3::<0b11_01_10_10>(),
+        )
     }
 }
 

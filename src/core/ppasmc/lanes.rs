@@ -17,7 +17,7 @@ use super::observer::{RbfInput, MAX_NODES};
 use super::reaching_law::ChiForm;
 use super::transform::B_MAX;
 use super::PpasmcParams;
-use crate::core::fastmath::{self as fm, M, V};
+use crate::core::fastmath::{self as fm, Float, Lanes, Mask, M, V};
 
 /// The parameters of `N` channels, lane by lane. The options (denominator, RBF input and
 /// node count, χ form) are shared.
@@ -229,137 +229,177 @@ impl<const N: usize> LaneEval<N> {
 /// `N` channels at one sample.
 #[inline(always)]
 pub fn channels<const N: usize>(p: &LaneParams<N>, x: &LaneInputs<N>) -> LaneEval<N> {
-    let zero = V::splat(0.0);
-    let [b0, b1, b2] = x.beta;
-    let e1 = x.x1 - x.desired[0];
-    let de1 = x.x2 - x.desired[1];
+    channels_on::<N, V<N>>(p, x)
+}
+
+/// [`channels`] computed on `T` (`V<N>`, or one AVX register in the AVX2 version of the
+/// single run): the same operations, the same results.
+#[inline(always)]
+pub fn channels_on<const N: usize, T: Lanes<N>>(
+    p: &LaneParams<N>,
+    x: &LaneInputs<N>,
+) -> LaneEval<N> {
+    // `ld` is a function, not a closure: a closure is compiled without the AVX2 version's
+    // features
+    let zero = T::splat(0.0);
+    let one = T::splat(1.0);
+    let [b0, b1, b2]: [T; 3] = [
+        ld::<N, T>(x.beta[0]),
+        ld::<N, T>(x.beta[1]),
+        ld::<N, T>(x.beta[2]),
+    ];
+    let (x1, x2, e1_0): (T, T, T) = (ld::<N, T>(x.x1), ld::<N, T>(x.x2), ld::<N, T>(x.e1_0));
+    let desired: [T; 3] = [
+        ld::<N, T>(x.desired[0]),
+        ld::<N, T>(x.desired[1]),
+        ld::<N, T>(x.desired[2]),
+    ];
+    let rho_c: T = ld::<N, T>(x.rho_c);
+    let xi: T = ld::<N, T>(x.xi);
+    let e1 = x1 - desired[0];
+    let de1 = x2 - desired[1];
     // Eq. (6).
-    let e_n = e1 - x.e1_0 * b0;
-    let de_n = de1 - x.e1_0 * b1;
+    let e_n = e1 - e1_0 * b0;
+    let de_n = de1 - e1_0 * b1;
     // Eq. (8) with the floor.
-    let span = p.rho_0 - p.rho_inf;
-    let rho = span * b0 + p.rho_inf + x.rho_c;
+    let span = ld::<N, T>(p.rho_0) - ld::<N, T>(p.rho_inf);
+    let rho = span * b0 + ld::<N, T>(p.rho_inf) + rho_c;
     let d_rho_nom = span * b1;
     let dd_rho_nom = span * b2;
-    let floored = p.floor_on & rho.lt(p.floor);
-    let rho = V::select(floored, p.floor, rho);
+    let floor: T = ld::<N, T>(p.floor);
+    let floored = T::load_mask(p.floor_on) & rho.lt(floor);
+    let rho = T::select(floored, floor, rho);
     let raw = e_n / rho;
-    let violated = raw.abs().ge(V::splat(1.0));
+    let violated = raw.abs().ge(one);
     let b = raw.clamp(-B_MAX, B_MAX);
     // Eqs. (9)–(10).
     let den = match p.compensation {
-        CompensationDenominator::Printed => 1.0 - b,
-        CompensationDenominator::Symmetric => 1.0 - b.abs(),
+        CompensationDenominator::Printed => one - b,
+        CompensationDenominator::Symmetric => one - b.abs(),
     };
     let excess = (b.clamp(-super::envelope::B_SAT, super::envelope::B_SAT) - b).abs();
-    let inv_den = 1.0 / den;
-    let k = p.c_2 * inv_den * excess;
+    let inv_den = one / den;
+    let k = ld::<N, T>(p.c_2) * inv_den * excess;
     let up = e_n.gt(zero) & de_n.gt(d_rho_nom);
     let down = e_n.lt(zero) & de_n.lt(-d_rho_nom);
-    let rc1 = V::select(
+    let rc1 = T::select(
         up,
         k * (de_n - d_rho_nom),
-        V::select(down, k * (-d_rho_nom - de_n), zero),
+        T::select(down, k * (-d_rho_nom - de_n), zero),
     );
-    let kappa = p.c_1 * inv_den;
+    let kappa = ld::<N, T>(p.c_1) * inv_den;
     // The guard of ρ_c (a branchy rule, per lane with the scalar function).
     let (kappa, rc1) = match p.rho_c_guard {
         RhoCGuard::Unguarded => (kappa, rc1),
         guard => {
+            let (kv, rv) = (kappa.store(), rc1.store());
             let g: [(f64, f64); N] = std::array::from_fn(|k| {
                 super::envelope::guarded_rate(
                     guard,
-                    kappa.0[k],
+                    kv.0[k],
                     x.rho_c.0[k],
-                    rc1.0[k],
+                    rv.0[k],
                     p.rho_c_max.0[k],
                     p.rho_c_sigma.0[k],
                     x.saturated[k],
                 )
             });
-            (V(g.map(|g| g.0)), V(g.map(|g| g.1)))
+            (T::load(V(g.map(|g| g.0))), T::load(V(g.map(|g| g.1))))
         }
     };
-    let d_rho_c = kappa * (-x.rho_c + rc1);
+    let d_rho_c = kappa * (-rho_c + rc1);
     // Eqs. (11), (13), (14); a floored ρ is constant.
-    let dr = V::select(floored, zero, d_rho_nom + d_rho_c);
-    let ddr = V::select(floored, zero, dd_rho_nom);
-    let (bp, bm) = (1.0 + b, 1.0 - b);
-    let e_rho = 0.5 * fm::ln_normal(bp / bm);
-    let a = 1.0 / (rho * (bp * bm));
-    let inv_rho = 1.0 / rho;
+    let dr = T::select(floored, zero, d_rho_nom + d_rho_c);
+    let ddr = T::select(floored, zero, dd_rho_nom);
+    let (bp, bm) = (b + 1.0, one - b);
+    let e_rho = fm::ln_normal(bp / bm) * 0.5;
+    let a = one / (rho * (bp * bm));
+    let inv_rho = one / rho;
     let c = e_n * dr * inv_rho;
     let de_rho = a * (de_n - c);
     let dc = (de_n * dr + e_n * ddr) * inv_rho - e_n * dr * dr * (inv_rho * inv_rho);
     // Eq. (24) and the surface (25).
-    let e2 = de_n - c + p.eta * e_rho;
+    let eta: T = ld::<N, T>(p.eta);
+    let ratio: T = ld::<N, T>(p.ratio);
+    let k_s1: T = ld::<N, T>(p.k_s1);
+    let k_s3: T = ld::<N, T>(p.k_s3);
+    let k_s4: T = ld::<N, T>(p.k_s4);
+    let e2 = de_n - c + eta * e_rho;
     let ae = e_rho.abs();
-    let w_abs = fm::pow_pos(ae, p.ratio);
+    let w_abs = fm::pow_pos(ae, ratio);
     let w = e_rho.signum() * w_abs;
-    let th3 = fm::tanh(p.k_s3 * e_rho);
+    let th3 = fm::tanh(k_s3 * e_rho);
     let (tanh_w, e2w) = fm::tanh_and_exp2(w);
-    let ln_cosh = p.ln_k_s2 + w.abs() + fm::ln_1p_unit(e2w) - std::f64::consts::LN_2;
-    let terminal = V::select(e_rho.eq(zero), zero, tanh_w * p.ratio * (w_abs / ae) * th3);
-    let gamma = p.k_s1 * ln_cosh * th3;
-    let slope = p.k_s1 * (terminal + ln_cosh * p.k_s3 * (1.0 - th3 * th3));
+    let ln_cosh = ld::<N, T>(p.ln_k_s2) + w.abs() + fm::ln_1p_unit(e2w) - std::f64::consts::LN_2;
+    let terminal = T::select(e_rho.eq(zero), zero, tanh_w * ratio * (w_abs / ae) * th3);
+    let gamma = k_s1 * ln_cosh * th3;
+    let slope = k_s1 * (terminal + ln_cosh * k_s3 * (one - th3 * th3));
     let d_gamma = slope * de_rho;
-    let s = gamma + e2 + p.k_s4 * x.xi;
+    let s = gamma + e2 + k_s4 * xi;
     // Observer (15)–(18) and its adaptation (32).
     let xr = match p.input {
         RbfInput::TrackingError => [e1, de1],
         RbfInput::TransformedError => [e_rho, de_rho],
     };
-    let th = fm::tanh(p.mu * s);
+    let th = fm::tanh(ld::<N, T>(p.mu) * s);
     let hidden = rbf_hidden(p, xr);
+    let sigma1: T = ld::<N, T>(p.sigma1);
     let mut wh = zero;
-    let mut d_w_hat = [zero; MAX_NODES];
+    let mut d_w_hat = [V::splat(0.0); MAX_NODES];
     #[allow(clippy::needless_range_loop)]
     for j in 0..p.nodes {
         let h = hidden[j];
-        wh += x.w_hat[j] * h;
-        d_w_hat[j] = p.sigma1 * (s * h - x.w_hat[j]);
+        let w_hat: T = ld::<N, T>(x.w_hat[j]);
+        wh += w_hat * h;
+        d_w_hat[j] = (sigma1 * (s * h - w_hat)).store();
     }
-    let d_lambda_hat = p.sigma2 * (s * th - x.lambda_hat);
-    let d_hat = wh + x.lambda_hat * th;
+    let lambda_hat: T = ld::<N, T>(x.lambda_hat);
+    let d_lambda_hat = ld::<N, T>(p.sigma2) * (s * th - lambda_hat);
+    let d_hat = wh + lambda_hat * th;
     // Reaching law (20)–(21).
-    let sgn = V::select(
-        s.gt(zero),
-        V::splat(1.0),
-        V::select(s.lt(zero), V::splat(-1.0), zero),
-    );
+    let sgn = T::select(s.gt(zero), one, T::select(s.lt(zero), T::splat(-1.0), zero));
     let abs_s = s.abs();
     let ln_s = fm::ln(abs_s);
     let s_gamma = match p.gamma_halves {
         Some(k) => half_integer_pow(abs_s, k),
-        None => fm::exp(p.gamma * ln_s),
+        None => fm::exp(ld::<N, T>(p.gamma) * ln_s),
     };
-    let r = p.delta + (1.0 - p.delta) * fm::exp(-p.epsilon * s_gamma);
-    let linear = p.l_over_n_pow * r;
+    let delta: T = ld::<N, T>(p.delta);
+    let r = delta + (one - delta) * fm::exp(-ld::<N, T>(p.epsilon) * s_gamma);
+    let linear = ld::<N, T>(p.l_over_n_pow) * r;
+    let n: T = ld::<N, T>(p.n);
     let chi_in = match p.chi {
-        ChiForm::Printed => fm::exp(p.k_chi * ln_s) / p.n,
-        ChiForm::Continuous => fm::exp(p.k_chi * (ln_s - p.ln_n)),
+        ChiForm::Printed => fm::exp(ld::<N, T>(p.k_chi) * ln_s) / n,
+        ChiForm::Continuous => fm::exp(ld::<N, T>(p.k_chi) * (ln_s - ld::<N, T>(p.ln_n))),
     };
-    let chi = V::select(abs_s.ge(p.n), V::splat(1.0), chi_in);
-    let s1_dot = -linear * s - p.v / r * chi * sgn;
+    let chi = T::select(abs_s.ge(n), one, chi_in);
+    let s1_dot = -linear * s - ld::<N, T>(p.v) / r * chi * sgn;
     // Control law (30).
-    let u = (-a * e_rho - d_gamma - x.f - d_hat + x.desired[2] + x.e1_0 * b2 + dc - p.eta * de_rho
-        + p.k_s4 * p.k_xi * x.xi
+    let u = (-a * e_rho - d_gamma - ld::<N, T>(x.f) - d_hat + desired[2] + e1_0 * b2 + dc
+        - eta * de_rho
+        + k_s4 * ld::<N, T>(p.k_xi) * xi
         + s1_dot)
-        * p.inv_g;
+        * ld::<N, T>(p.inv_g);
     LaneEval {
-        u,
-        e1,
-        s,
-        d_hat,
-        lower: x.e1_0 * b0 - rho,
-        upper: x.e1_0 * b0 + rho,
-        violated,
-        d_rho_c,
-        rho_c1: rc1,
-        kappa,
+        u: u.store(),
+        e1: e1.store(),
+        s: s.store(),
+        d_hat: d_hat.store(),
+        lower: (e1_0 * b0 - rho).store(),
+        upper: (e1_0 * b0 + rho).store(),
+        violated: T::store_mask(violated),
+        d_rho_c: d_rho_c.store(),
+        rho_c1: rc1.store(),
+        kappa: kappa.store(),
         d_w_hat,
-        d_lambda_hat,
+        d_lambda_hat: d_lambda_hat.store(),
     }
+}
+
+/// `T::load`, as a function (see [`channels_on`]).
+#[inline(always)]
+fn ld<const N: usize, T: Lanes<N>>(v: V<N>) -> T {
+    T::load(v)
 }
 
 /// The hidden layer of eq. (15), `h_j = exp(−|x − c_j|²/(2 width²))` with `c_j = c_0 + jΔ` on
@@ -373,32 +413,35 @@ pub fn channels<const N: usize>(p: &LaneParams<N>, x: &LaneInputs<N>) -> LaneEva
 /// amplifies that of `E_j` (about (1 + 3|E_j|) ulp).
 #[inline(always)]
 #[allow(clippy::needless_range_loop)] // index loops are what LLVM packs most reliably
-fn rbf_hidden<const N: usize>(p: &LaneParams<N>, xr: [V<N>; 2]) -> [V<N>; MAX_NODES] {
-    let exponent = |j: usize| {
-        let c = p.centre[j];
+fn rbf_hidden<const N: usize, T: Lanes<N>>(p: &LaneParams<N>, xr: [T; 2]) -> [T; MAX_NODES] {
+    // a function, not a closure (see `channels_on`)
+    #[inline(always)]
+    fn exponent<const N: usize, T: Lanes<N>>(p: &LaneParams<N>, xr: [T; 2], j: usize) -> T {
+        let c: T = ld::<N, T>(p.centre[j]);
         let (u, v) = (xr[0] - c, xr[1] - c);
-        (u * u + v * v) * p.neg_inv_w2
-    };
-    let mut h = [V::splat(0.0); MAX_NODES];
+        (u * u + v * v) * ld::<N, T>(p.neg_inv_w2)
+    }
+    let mut h = [T::splat(0.0); MAX_NODES];
     if !p.recurrence {
         for j in 0..p.nodes {
-            h[j] = fm::exp(exponent(j));
+            h[j] = fm::exp(exponent(p, xr, j));
         }
         return h;
     }
-    let e0 = exponent(0);
-    let last = exponent(p.nodes - 1);
-    let y = p.rbf_slope * ((xr[0] - p.centre[0]) + (xr[1] - p.centre[0]));
-    let lo = V::splat(-700.0);
-    let ok = e0.ge(lo) & last.ge(lo) & y.abs().le(V::splat(600.0));
+    let e0 = exponent(p, xr, 0);
+    let last = exponent(p, xr, p.nodes - 1);
+    let c0: T = ld::<N, T>(p.centre[0]);
+    let y = ld::<N, T>(p.rbf_slope) * ((xr[0] - c0) + (xr[1] - c0));
+    let lo = T::splat(-700.0);
+    let ok = e0.ge(lo) & last.ge(lo) & y.abs().le(T::splat(600.0));
     h[0] = fm::exp(e0);
     let r = fm::exp(y);
     for j in 1..p.nodes {
-        h[j] = h[j - 1] * (r * p.rbf_q[j]);
+        h[j] = h[j - 1] * (r * ld::<N, T>(p.rbf_q[j]));
     }
     if !ok.all() {
         for j in 1..p.nodes {
-            h[j] = V::select(ok, h[j], fm::exp(exponent(j)));
+            h[j] = T::select(ok, h[j], fm::exp(exponent(p, xr, j)));
         }
     }
     h
@@ -425,7 +468,7 @@ fn halves(gamma: f64) -> Option<u32> {
 /// ulp, against (2 + 2|γ ln a|) ulp for `exp(γ ln a)` (eq. (20) with the default γ = 1.5:
 /// `a √a`, one square root instead of an exponential).
 #[inline(always)]
-fn half_integer_pow<const N: usize>(a: V<N>, k: u32) -> V<N> {
+fn half_integer_pow<T: Float>(a: T, k: u32) -> T {
     let mut r = if k % 2 == 1 { a.sqrt() } else { a };
     for _ in 0..(k - 1) / 2 {
         r = r * a;

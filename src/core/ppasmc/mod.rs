@@ -842,19 +842,25 @@ impl Ppasmc {
             // features the function is compiled for.
             return unsafe { self.front_avx2(t, x, r) };
         }
-        self.front_lanes(t, x, r)
+        self.front_lanes::<crate::core::fastmath::V<4>>(t, x, r)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn front_avx2(&self, t: f64, x: &QuadState, r: &ReferenceSample) -> FrontOut {
-        self.front_lanes(t, x, r)
+        self.front_lanes::<crate::core::fastmath::avx::F64x4>(t, x, r)
     }
 
     /// The channels and the cascade by [`lanes::channels`]: x, y, z and ψ (whose reference
-    /// does not wait for eq. (4)) on four lanes, then φ and θ on two.
+    /// does not wait for eq. (4)) on four lanes (computed on `TA`: `V<4>`, or one AVX register
+    /// in the AVX2 version), then φ and θ on two.
     #[inline(always)]
-    fn front_lanes(&self, t: f64, x: &QuadState, r: &ReferenceSample) -> FrontOut {
+    fn front_lanes<TA: crate::core::fastmath::Lanes<4>>(
+        &self,
+        t: f64,
+        x: &QuadState,
+        r: &ReferenceSample,
+    ) -> FrontOut {
         const A: [usize; 4] = [0, 1, 2, 5];
         const B: [usize; 2] = [3, 4];
         let p = &self.params;
@@ -882,7 +888,7 @@ impl Ppasmc {
                 e1_0[i] = x1[i] - desired[i][0];
             }
         }
-        self.lanes(lanes_a, A, beta, x1, x2, &desired, &e1_0, f, &mut ch);
+        self.lanes::<4, TA>(lanes_a, A, beta, x1, x2, &desired, &e1_0, f, &mut ch);
         let u_pos = Vector3::new(ch[0].u, ch[1].u, ch[2].u);
         let attitude =
             cascade::attitude_from_forces_fast(&u_pos, r.psi[0], lp.uz_min_fraction * lp.m * lp.g);
@@ -894,7 +900,9 @@ impl Ppasmc {
                 e1_0[i] = x1[i] - desired[i][0];
             }
         }
-        self.lanes(lanes_b, B, beta, x1, x2, &desired, &e1_0, f, &mut ch);
+        self.lanes::<2, crate::core::fastmath::V<2>>(
+            lanes_b, B, beta, x1, x2, &desired, &e1_0, f, &mut ch,
+        );
         let cas = cascade_of(&ch, attitude, u_pos, desired);
         (ch, cas, e1_0)
     }
@@ -1012,10 +1020,10 @@ impl Ppasmc {
         }
     }
 
-    /// Channels `idx` on `N` lanes.
+    /// Channels `idx` on `N` lanes, computed on `T`.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn lanes<const N: usize>(
+    fn lanes<const N: usize, T: crate::core::fastmath::Lanes<N>>(
         &self,
         lp: &lanes::LaneParams<N>,
         idx: [usize; N],
@@ -1045,7 +1053,7 @@ impl Ppasmc {
             lambda_hat: lane(idx, |i| st[i].rbf.lambda_hat),
             saturated: idx.map(|i| self.guard_saturated(i)),
         };
-        let e = lanes::channels(lp, &inputs);
+        let e = lanes::channels_on::<N, T>(lp, &inputs);
         for (k, &i) in idx.iter().enumerate() {
             out[i] = e.lane(k);
         }
