@@ -8,7 +8,7 @@
 
 use super::cascade::LoopParams;
 use super::controller::Controller;
-use super::fastmath::V;
+use super::fastmath::{Lanes, V};
 use super::plant::{advance_lanes, DisturbanceLanes, HeldLanes, Lanes12, Plant, PlantParams};
 use super::ppasmc::{lanes::LaneParams, Ppasmc, PpasmcParams};
 use super::reference::Helix;
@@ -87,28 +87,30 @@ pub fn run_batch(
 }
 
 /// `N` cases in lock-step, or `None` if they cannot share lanes.
-fn run_lanes<const N: usize>(
-    cases: &[BatchCase; N],
+fn run_lanes(
+    cases: &[BatchCase; LANES],
     duration: f64,
     h: f64,
-) -> Option<[Result<Run, ParamError>; N]> {
+) -> Option<[Result<Run, ParamError>; LANES]> {
     #[cfg(target_arch = "x86_64")]
     if crate::core::fastmath::avx2() {
         // SAFETY: the CPU has AVX2 and FMA (`fastmath::avx2` checked both), the only features the
         // function is compiled for.
         return unsafe { run_lanes_avx2(cases, duration, h) };
     }
-    run_lanes_generic(cases, duration, h)
+    run_lanes_generic::<LANES, V<LANES>>(cases, duration, h)
 }
 
+/// [`run_lanes`] with AVX2: the channels on one AVX register a channel
+/// ([`crate::core::fastmath::avx::F64x4`]).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn run_lanes_avx2<const N: usize>(
-    cases: &[BatchCase; N],
+fn run_lanes_avx2(
+    cases: &[BatchCase; LANES],
     duration: f64,
     h: f64,
-) -> Option<[Result<Run, ParamError>; N]> {
-    run_lanes_generic(cases, duration, h)
+) -> Option<[Result<Run, ParamError>; LANES]> {
+    run_lanes_generic::<LANES, crate::core::fastmath::avx::F64x4>(cases, duration, h)
 }
 
 /// Why a lane stopped being advanced: a setup error, or its run ended.
@@ -119,7 +121,7 @@ enum Lane {
 }
 
 #[inline(always)]
-fn run_lanes_generic<const N: usize>(
+fn run_lanes_generic<const N: usize, T: Lanes<N>>(
     cases: &[BatchCase; N],
     duration: f64,
     h: f64,
@@ -188,7 +190,8 @@ fn run_lanes_generic<const N: usize>(
         }
         let xs: [QuadState; N] = std::array::from_fn(|k| *plants[k].state());
         let rs = std::array::from_fn(|k| scns[k].reference.at(t));
-        let fronts = Ppasmc::front_batch(std::array::from_fn(|k| &ctrls[k]), &lanes, t, &xs, &rs);
+        let fronts =
+            Ppasmc::front_batch::<N, T>(std::array::from_fn(|k| &ctrls[k]), &lanes, t, &xs, &rs);
         samples.clear();
         for k in 0..N {
             let c = &ctrls[k];
@@ -228,7 +231,7 @@ fn run_lanes_generic<const N: usize>(
         }
         let held = HeldLanes::new(&mass, &gravity, &inertia, &u);
         let (next, d0): (Lanes12<N>, V<N>) =
-            advance_lanes(&held, &dist, t, h, n_sub, Lanes12::from_states(&xs));
+            advance_lanes::<N, T>(&held, &dist, t, h, n_sub, Lanes12::from_states(&xs));
         for k in 0..N {
             if !stepping[k] {
                 continue;

@@ -387,18 +387,30 @@ impl<const N: usize> DisturbanceLanes<N> {
 }
 
 /// sin and cos of the attitude at the start of a step: the stage attitudes' come from them.
-struct AttitudeAnchor<const N: usize> {
-    att: [V<N>; 3],
-    sin: [V<N>; 3],
-    cos: [V<N>; 3],
+struct AttitudeAnchor<T> {
+    att: [T; 3],
+    sin: [T; 3],
+    cos: [T; 3],
 }
 
-impl<const N: usize> AttitudeAnchor<N> {
-    fn new(att: [V<N>; 3]) -> Self {
+impl<T: Float> AttitudeAnchor<T> {
+    #[inline(always)]
+    fn new<const N: usize>(att: [T; 3]) -> Self
+    where
+        T: Lanes<N>,
+    {
         AttitudeAnchor {
             att,
-            sin: att.map(|a| a.map(f64::sin)),
-            cos: att.map(|a| a.map(f64::cos)),
+            sin: [
+                map::<N, T>(att[0], f64::sin),
+                map::<N, T>(att[1], f64::sin),
+                map::<N, T>(att[2], f64::sin),
+            ],
+            cos: [
+                map::<N, T>(att[0], f64::cos),
+                map::<N, T>(att[1], f64::cos),
+                map::<N, T>(att[2], f64::cos),
+            ],
         }
     }
     /// `(sin, cos)` of the three angles `x` at a stage, chosen lane by lane as the single
@@ -406,42 +418,53 @@ impl<const N: usize> AttitudeAnchor<N> {
     /// lane are near it (by [`fastmath::sin_cos_tight`] where they are within
     /// [`fastmath::TIGHT`]), by libm otherwise. A case's bits never depend on the other lanes.
     #[inline(always)]
-    fn sin_cos(&self, x: [V<N>; 3]) -> ([V<N>; 3], [V<N>; 3]) {
-        // loops, not `std::array::from_fn` closures: LLVM left those out of line, compiled
-        // without the caller's AVX2 and FMA, and `V::mul_add` became a call of `fma` (the
-        // batched run 2.2× slower)
+    fn sin_cos<const N: usize>(&self, x: [T; 3]) -> ([T; 3], [T; 3])
+    where
+        T: Lanes<N>,
+    {
+        // loops and functions, not `std::array::from_fn` or closures: LLVM left those out of
+        // line, compiled without the caller's AVX2 and FMA, and `mul_add` became a call of
+        // `fma` (the batched run 2.2× slower)
+        #[inline(always)]
+        fn within<T: Float>(d: &[T; 3], lim: f64) -> T::Mask {
+            let lim = T::splat(lim);
+            d[0].abs().le(lim) & d[1].abs().le(lim) & d[2].abs().le(lim)
+        }
         let mut d = x;
         for j in 0..3 {
             d[j] = x[j] - self.att[j];
         }
-        let within = |lim: f64| {
-            let lim = V::splat(lim);
-            d[0].abs().le(lim) & d[1].abs().le(lim) & d[2].abs().le(lim)
-        };
-        let mut anchored = [(d[0], d[0]); 3];
-        let tight = within(fastmath::TIGHT);
+        let mut sn = d;
+        let mut cs = d;
+        let tight = within(&d, fastmath::TIGHT);
         if tight.all() {
             for j in 0..3 {
-                anchored[j] = fastmath::sin_cos_tight(self.sin[j], self.cos[j], d[j]);
+                (sn[j], cs[j]) = fastmath::sin_cos_tight(self.sin[j], self.cos[j], d[j]);
             }
-            return (anchored.map(|a| a.0), anchored.map(|a| a.1));
+            return (sn, cs);
         }
         for j in 0..3 {
             let (s, c) = fastmath::sin_cos_near(self.sin[j], self.cos[j], d[j]);
             let (st, ct) = fastmath::sin_cos_tight(self.sin[j], self.cos[j], d[j]);
-            anchored[j] = (V::select(tight, st, s), V::select(tight, ct, c));
+            sn[j] = T::select(tight, st, s);
+            cs[j] = T::select(tight, ct, c);
         }
-        let near = within(fastmath::NEAR);
+        let near = within(&d, fastmath::NEAR);
         if near.all() {
-            return (anchored.map(|a| a.0), anchored.map(|a| a.1));
+            return (sn, cs);
         }
-        let pick =
-            |j: usize, anchored: V<N>, f: fn(f64) -> f64| V::select(near, anchored, x[j].map(f));
-        (
-            std::array::from_fn(|j| pick(j, anchored[j].0, f64::sin)),
-            std::array::from_fn(|j| pick(j, anchored[j].1, f64::cos)),
-        )
+        for j in 0..3 {
+            sn[j] = T::select(near, sn[j], map::<N, T>(x[j], f64::sin));
+            cs[j] = T::select(near, cs[j], map::<N, T>(x[j], f64::cos));
+        }
+        (sn, cs)
     }
+}
+
+/// `f` on each lane of `x`.
+#[inline(always)]
+fn map<const N: usize, T: Lanes<N>>(x: T, f: fn(f64) -> f64) -> T {
+    T::load(x.store().map(f))
 }
 
 /// Most substeps per step for which [`advance_rows`] evaluates the stage disturbances
@@ -532,32 +555,77 @@ impl TimeAnchor {
 }
 
 /// `n` RK4 substeps of `N` plants over `[t, t + h]` with their inputs held: the fast path of
-/// [`Plant::step`]. Returns the states at `t + h` and the disturbances at `t`.
+/// [`Plant::step`], computed on `T` (`V<N>`, or one AVX register a state in the batched
+/// runner's AVX2 version: the same operations, the same results). Returns the states at
+/// `t + h` and the disturbances at `t`.
 #[inline(always)]
-pub fn advance_lanes<const N: usize>(
+pub fn advance_lanes<const N: usize, T: Lanes<N>>(
     held: &HeldLanes<N>,
     dist: &DisturbanceLanes<N>,
     t: f64,
     h: f64,
     n: usize,
-    mut s: Lanes12<N>,
+    s: Lanes12<N>,
 ) -> (Lanes12<N>, V<N>) {
+    #[inline(always)]
+    fn ld3<const N: usize, T: Lanes<N>>(a: &[V<N>; 3]) -> [T; 3] {
+        [T::load(a[0]), T::load(a[1]), T::load(a[2])]
+    }
+    #[inline(always)]
+    fn st3<const N: usize, T: Lanes<N>>(a: &[T; 3]) -> [V<N>; 3] {
+        [a[0].store(), a[1].store(), a[2].store()]
+    }
+    let p = HeldOn {
+        thrust_accel: T::load(held.thrust_accel),
+        g: T::load(held.g),
+        gyro: ld3(&held.gyro),
+        torque_accel: ld3(&held.torque_accel),
+    };
+    let mut x = State12 {
+        pos: ld3(&s.pos),
+        att: ld3(&s.att),
+        vel: ld3(&s.vel),
+        rate: ld3(&s.rate),
+    };
     let dt = h / n as f64;
-    let anchor = AttitudeAnchor::new(s.att);
+    let anchor = AttitudeAnchor::new::<N>(x.att);
     let time = TimeAnchor::new(t, h);
     let d_t = dist.at(time.profile(t));
     let mut d_start = d_t;
     for k in 0..n {
         let tk = t + k as f64 * dt;
         let d = [
-            d_start,
-            dist.at(time.profile(tk + 0.5 * dt)),
-            dist.at(time.profile(tk + dt)),
+            T::load(d_start),
+            T::load(dist.at(time.profile(tk + 0.5 * dt))),
+            T::load(dist.at(time.profile(tk + dt))),
         ];
-        s = rk4_lanes(held, &anchor, dt, d, &s);
-        d_start = d[2];
+        x = rk4_lanes::<N, T>(&p, &anchor, dt, d, &x);
+        d_start = d[2].store();
     }
-    (s, d_t)
+    let out = Lanes12 {
+        pos: st3(&x.pos),
+        att: st3(&x.att),
+        vel: st3(&x.vel),
+        rate: st3(&x.rate),
+    };
+    (out, d_t)
+}
+
+/// [`HeldLanes`] on `T`.
+struct HeldOn<T> {
+    thrust_accel: T,
+    g: T,
+    gyro: [T; 3],
+    torque_accel: [T; 3],
+}
+
+/// [`Lanes12`] on `T`.
+#[derive(Clone, Copy)]
+struct State12<T> {
+    pos: [T; 3],
+    att: [T; 3],
+    vel: [T; 3],
+    rate: [T; 3],
 }
 
 /// One plant over one step, its state in 4-wide rows (x, y, z, ·), (φ, θ, ψ, ·), ...: the
@@ -825,16 +893,16 @@ fn rk4_rows<R: Row>(p: &RowParams<R>, dt: f64, d: [f64; 3], s: &Rows<R>) -> Rows
 
 /// Eq. (1) for `N` plants (the order of operations of [`Held::rhs`]).
 #[inline(always)]
-fn rhs_lanes<const N: usize>(
-    p: &HeldLanes<N>,
-    anchor: &AttitudeAnchor<N>,
-    d: V<N>,
-    s: &Lanes12<N>,
-) -> Lanes12<N> {
-    let ([sf, st, sp], [cf, ct, cp]) = anchor.sin_cos(s.att);
+fn rhs_lanes<const N: usize, T: Lanes<N>>(
+    p: &HeldOn<T>,
+    anchor: &AttitudeAnchor<T>,
+    d: T,
+    s: &State12<T>,
+) -> State12<T> {
+    let ([sf, st, sp], [cf, ct, cp]) = anchor.sin_cos::<N>(s.att);
     let [dphi, dth, dpsi] = s.rate;
     let a = p.thrust_accel;
-    Lanes12 {
+    State12 {
         pos: s.vel,
         att: s.rate,
         vel: [
@@ -852,34 +920,51 @@ fn rhs_lanes<const N: usize>(
 
 /// One RK4 substep for `N` plants (the order of operations of [`Held::rk4`]).
 #[inline(always)]
-fn rk4_lanes<const N: usize>(
-    p: &HeldLanes<N>,
-    anchor: &AttitudeAnchor<N>,
+fn rk4_lanes<const N: usize, T: Lanes<N>>(
+    p: &HeldOn<T>,
+    anchor: &AttitudeAnchor<T>,
     dt: f64,
-    d: [V<N>; 3],
-    s: &Lanes12<N>,
-) -> Lanes12<N> {
-    let add3 = |a: &[V<N>; 3], k: &[V<N>; 3], c: f64| -> [V<N>; 3] {
-        std::array::from_fn(|j| a[j] + k[j] * c)
-    };
-    let add = |a: &Lanes12<N>, k: &Lanes12<N>, c: f64| Lanes12 {
-        pos: add3(&a.pos, &k.pos, c),
-        att: add3(&a.att, &k.att, c),
-        vel: add3(&a.vel, &k.vel, c),
-        rate: add3(&a.rate, &k.rate, c),
-    };
-    let k1 = rhs_lanes(p, anchor, d[0], s);
-    let k2 = rhs_lanes(p, anchor, d[1], &add(s, &k1, 0.5 * dt));
-    let k3 = rhs_lanes(p, anchor, d[1], &add(s, &k2, 0.5 * dt));
-    let k4 = rhs_lanes(p, anchor, d[2], &add(s, &k3, dt));
-    let comb = |x: &[V<N>; 3], a: &[V<N>; 3], b: &[V<N>; 3], c: &[V<N>; 3], e: &[V<N>; 3]| {
-        std::array::from_fn(|j| x[j] + (a[j] + 2.0 * b[j] + 2.0 * c[j] + e[j]) * (dt / 6.0))
-    };
-    Lanes12 {
-        pos: comb(&s.pos, &k1.pos, &k2.pos, &k3.pos, &k4.pos),
-        att: comb(&s.att, &k1.att, &k2.att, &k3.att, &k4.att),
-        vel: comb(&s.vel, &k1.vel, &k2.vel, &k3.vel, &k4.vel),
-        rate: comb(&s.rate, &k1.rate, &k2.rate, &k3.rate, &k4.rate),
+    d: [T; 3],
+    s: &State12<T>,
+) -> State12<T> {
+    // functions, not closures (see `AttitudeAnchor::sin_cos`)
+    #[inline(always)]
+    fn add3<T: Float>(a: &[T; 3], k: &[T; 3], c: f64) -> [T; 3] {
+        [a[0] + k[0] * c, a[1] + k[1] * c, a[2] + k[2] * c]
+    }
+    #[inline(always)]
+    fn add<T: Float>(a: &State12<T>, k: &State12<T>, c: f64) -> State12<T> {
+        State12 {
+            pos: add3(&a.pos, &k.pos, c),
+            att: add3(&a.att, &k.att, c),
+            vel: add3(&a.vel, &k.vel, c),
+            rate: add3(&a.rate, &k.rate, c),
+        }
+    }
+    #[inline(always)]
+    fn comb<T: Float>(
+        dt: f64,
+        x: &[T; 3],
+        a: &[T; 3],
+        b: &[T; 3],
+        c: &[T; 3],
+        e: &[T; 3],
+    ) -> [T; 3] {
+        let mut r = *x;
+        for j in 0..3 {
+            r[j] = x[j] + (a[j] + b[j] * 2.0 + c[j] * 2.0 + e[j]) * (dt / 6.0);
+        }
+        r
+    }
+    let k1 = rhs_lanes::<N, T>(p, anchor, d[0], s);
+    let k2 = rhs_lanes::<N, T>(p, anchor, d[1], &add(s, &k1, 0.5 * dt));
+    let k3 = rhs_lanes::<N, T>(p, anchor, d[1], &add(s, &k2, 0.5 * dt));
+    let k4 = rhs_lanes::<N, T>(p, anchor, d[2], &add(s, &k3, dt));
+    State12 {
+        pos: comb(dt, &s.pos, &k1.pos, &k2.pos, &k3.pos, &k4.pos),
+        att: comb(dt, &s.att, &k1.att, &k2.att, &k3.att, &k4.att),
+        vel: comb(dt, &s.vel, &k1.vel, &k2.vel, &k3.vel, &k4.vel),
+        rate: comb(dt, &s.rate, &k1.rate, &k2.rate, &k3.rate, &k4.rate),
     }
 }
 

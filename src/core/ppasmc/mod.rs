@@ -911,7 +911,7 @@ impl Ppasmc {
     /// batched runner, [`crate::core::batch`]): lane k computes what `ctrls[k]`'s own fast
     /// path computes, operation for operation.
     #[inline(always)]
-    pub(crate) fn front_batch<const N: usize>(
+    pub(crate) fn front_batch<const N: usize, T: crate::core::fastmath::Lanes<N>>(
         ctrls: [&Ppasmc; N],
         params: &[lanes::LaneParams<N>; 6],
         t: f64,
@@ -961,7 +961,7 @@ impl Ppasmc {
             V(v)
         }
         #[inline(always)]
-        fn channel<const N: usize>(
+        fn channel<const N: usize, T: crate::core::fastmath::Lanes<N>>(
             i: usize,
             pre: &[Pre; N],
             ctrls: &[&Ppasmc; N],
@@ -981,11 +981,11 @@ impl Ppasmc {
                 lambda_hat: lane(|k| st(k).rbf.lambda_hat),
                 saturated: std::array::from_fn(|k| ctrls[k].guard_saturated(i)),
             };
-            lanes::channels(params, &inputs)
+            lanes::channels_on::<N, T>(params, &inputs)
         }
         let mut ev: [Option<lanes::LaneEval<N>>; 6] = [None; 6];
         for i in [0, 1, 2, 5] {
-            ev[i] = Some(channel(i, &pre, &ctrls, &params[i]));
+            ev[i] = Some(channel::<N, T>(i, &pre, &ctrls, &params[i]));
         }
         let mut att = [None; N];
         for k in 0..N {
@@ -1010,7 +1010,7 @@ impl Ppasmc {
             att[k] = Some((a, u_pos));
         }
         for i in [3, 4] {
-            ev[i] = Some(channel(i, &pre, &ctrls, &params[i]));
+            ev[i] = Some(channel::<N, T>(i, &pre, &ctrls, &params[i]));
         }
         BatchFront {
             ev: ev.map(|e| e.expect("both stages evaluate every channel")),
