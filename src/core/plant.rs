@@ -474,12 +474,12 @@ const MAX_VECTOR_SUBSTEPS: usize = 32;
 impl DisturbanceLanes<1> {
     /// [`Disturbance::at`] of one plant at four times, from the profile values `p`.
     #[inline(always)]
-    fn at_lanes(&self, p: V<4>) -> V<4> {
-        V::select(
-            M::splat(self.enabled.get(0)),
-            self.scale.0[0] * p,
-            V::splat(0.0),
-        )
+    fn at_lanes<T: Float>(&self, p: T) -> T {
+        if self.enabled.get(0) {
+            p * self.scale.0[0]
+        } else {
+            T::splat(0.0)
+        }
     }
 }
 
@@ -506,25 +506,25 @@ impl TimeAnchor {
     }
     /// `(sin, cos)` at `anchor + d` from `(sin, cos)` of the anchor (`near` must hold).
     #[inline(always)]
-    fn anchored<const N: usize>(&self, (s, c): (f64, f64), d: V<N>) -> (V<N>, V<N>) {
+    fn anchored<T: Simd>(&self, (s, c): (f64, f64), d: T) -> (T, T) {
         if self.tight {
-            fastmath::sin_cos_tight(V::splat(s), V::splat(c), d)
+            fastmath::sin_cos_tight(T::splat(s), T::splat(c), d)
         } else {
-            fastmath::sin_cos_near(V::splat(s), V::splat(c), d)
+            fastmath::sin_cos_near(T::splat(s), T::splat(c), d)
         }
     }
 
     /// [`TimeAnchor::profile`] at four times within the step (`near` must hold); the same
     /// operations on each lane.
     #[inline(always)]
-    fn profile_lanes(&self, tau: V<4>) -> V<4> {
+    fn profile_lanes<T: Float>(&self, tau: T) -> T {
         let d = tau - self.t;
         let cos = self.anchored(self.sin_cos_t, d).1;
-        let sin2 = self.anchored(self.sin_cos_2t, 2.0 * d).0;
-        V::select(
-            tau.lt(V::splat(super::disturbance::SWITCH_TIME)),
-            0.2 * cos,
-            0.5 * (cos + sin2),
+        let sin2 = self.anchored(self.sin_cos_2t, d * 2.0).0;
+        T::select(
+            tau.lt(T::splat(super::disturbance::SWITCH_TIME)),
+            cos * 0.2,
+            (cos + sin2) * 0.5,
         )
     }
 
@@ -667,29 +667,19 @@ fn advance_one_avx2(
 /// ([`fastmath::avx::F64x4`]) in the AVX2 version. LLVM packs `V<4>`'s lanes as it sees fit (for these
 /// rows, mostly two to an `xmm` register and one alone); the register type keeps them
 /// four to a `ymm`.
-trait Row: fastmath::Simd {
-    fn from_array(a: [f64; 4]) -> Self;
-    fn to_array(self) -> [f64; 4];
+trait Row: Lanes<4> {
     /// Whether |lane| ≤ `lim` on all four lanes (false on NaN).
     fn abs_le_all(self, lim: f64) -> bool;
     /// The factors of the gyroscopic terms of eq. (1) from the rates (φ̇, θ̇, ψ̇, ·):
     /// (θ̇, φ̇, φ̇, 0) and (ψ̇, ψ̇, θ̇, 0).
     fn gyro_factors(self) -> (Self, Self);
     #[inline(always)]
-    fn map(self, f: fn(f64) -> f64) -> Self {
-        Self::from_array(self.to_array().map(f))
+    fn load_array(a: [f64; 4]) -> Self {
+        Self::load(V(a))
     }
 }
 
 impl Row for V<4> {
-    #[inline(always)]
-    fn from_array(a: [f64; 4]) -> Self {
-        V(a)
-    }
-    #[inline(always)]
-    fn to_array(self) -> [f64; 4] {
-        self.0
-    }
     #[inline(always)]
     fn abs_le_all(self, lim: f64) -> bool {
         self.abs().le(V::splat(lim)).all()
@@ -703,14 +693,6 @@ impl Row for V<4> {
 
 #[cfg(target_arch = "x86_64")]
 impl Row for fastmath::avx::F64x4 {
-    #[inline(always)]
-    fn from_array(a: [f64; 4]) -> Self {
-        Self::load(V(a))
-    }
-    #[inline(always)]
-    fn to_array(self) -> [f64; 4] {
-        self.store().0
-    }
     #[inline(always)]
     fn abs_le_all(self, lim: f64) -> bool {
         self.abs().le(Self::splat(lim)).all()
@@ -746,11 +728,11 @@ fn advance_rows<R: Row>(
     // functions, not closures (see `rk4_rows`)
     #[inline(always)]
     fn row<R: Row>(v: &Vector3<f64>) -> R {
-        R::from_array([v.x, v.y, v.z, 0.0])
+        R::load_array([v.x, v.y, v.z, 0.0])
     }
     #[inline(always)]
     fn vector<R: Row>(r: R) -> Vector3<f64> {
-        let [x, y, z, _] = r.to_array();
+        let [x, y, z, _] = r.store().0;
         Vector3::new(x, y, z)
     }
     let mut x = Rows {
@@ -761,14 +743,14 @@ fn advance_rows<R: Row>(
     };
     let dt = h / n as f64;
     let a0 = x.att;
-    let (sin0, cos0) = (a0.map(f64::sin), a0.map(f64::cos));
+    let (sin0, cos0) = (map::<4, R>(a0, f64::sin), map::<4, R>(a0, f64::cos));
     let time = TimeAnchor::new(t, h);
     let d_t = dist.at(time.profile(t)).0[0];
     let p = RowParams {
         a: held.thrust_accel.0[0],
         g: held.g.0[0],
-        gyro: R::from_array([held.gyro[0].0[0], held.gyro[1].0[0], held.gyro[2].0[0], 0.0]),
-        torque: R::from_array([
+        gyro: R::load_array([held.gyro[0].0[0], held.gyro[1].0[0], held.gyro[2].0[0], 0.0]),
+        torque: R::load_array([
             held.torque_accel[0].0[0],
             held.torque_accel[1].0[0],
             held.torque_accel[2].0[0],
@@ -783,7 +765,7 @@ fn advance_rows<R: Row>(
         // The disturbance at the 2n stage times, four at a time.
         let mut stage_d = [0.0; 2 * MAX_VECTOR_SUBSTEPS];
         for (c, chunk) in stage_d[..2 * n].chunks_mut(4).enumerate() {
-            let tau = V::<4>(std::array::from_fn(|j| {
+            let tau = R::load(V(std::array::from_fn(|j| {
                 let m = 4 * c + j;
                 let tk = t + (m / 2) as f64 * dt;
                 if m % 2 == 0 {
@@ -791,8 +773,8 @@ fn advance_rows<R: Row>(
                 } else {
                     tk + dt
                 }
-            }));
-            let d = dist.at_lanes(time.profile_lanes(tau));
+            })));
+            let d = dist.at_lanes(time.profile_lanes(tau)).store();
             chunk.copy_from_slice(&d.0[..chunk.len()]);
         }
         for k in 0..n {
@@ -840,16 +822,16 @@ fn rhs_rows<R: Row>(p: &RowParams<R>, d: f64, s: &Rows<R>) -> Rows<R> {
     } else if delta.abs_le_all(fastmath::NEAR) {
         fastmath::sin_cos_near(p.sin0, p.cos0, delta)
     } else {
-        (s.att.map(f64::sin), s.att.map(f64::cos))
+        (map::<4, R>(s.att, f64::sin), map::<4, R>(s.att, f64::cos))
     };
-    let [sf, st, sp, _] = sn.to_array();
-    let [cf, ct, cp, _] = cs.to_array();
+    let [sf, st, sp, _] = sn.store().0;
+    let [cf, ct, cp, _] = cs.store().0;
     let a = p.a;
     let (r1, r2) = s.rate.gyro_factors();
     Rows {
         pos: s.vel,
         att: s.rate,
-        vel: R::from_array([
+        vel: R::load_array([
             a * (cf * st * cp + sf * sp) + d,
             a * (cf * st * sp - sf * cp) + d,
             a * cf * ct - p.g + d,
