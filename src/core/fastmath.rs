@@ -4,10 +4,15 @@
 //! each lane (the polynomials' fused multiply-add, [`V::mul_add`], rounded once on every
 //! path), with nothing across lanes, so lane `k` of a result is bit for bit what the same code
 //! computes on that lane alone (`V<1>`). LLVM packs the lanes into SSE2 registers (two per
-//! `xmm`) on the baseline x86-64 target, where `mul_add` is a call of the platform's `fma`,
-//! and into AVX2 registers with FMA instructions in the versions chosen at run time
-//! ([`avx2`]); the FMUs, the C API and the native runner compute the same numbers whatever
-//! the width or the CPU.
+//! `xmm`) on the baseline x86-64 target, where `mul_add` is a call of the platform's `fma`.
+//! In the versions chosen at run time ([`avx2`]) the four-wide kernels (the plant's rows,
+//! the batched plants, the single run's x, y, z, ψ pass and the batched channels) compute on
+//! [`avx::F64x4`], one `ymm` register, with FMA instructions: for `V<4>` LLVM's vectoriser
+//! had packed most lanes two to an `xmm` (and, in the plant's rows, one alone), so that the
+//! AVX2 build issued about twice the instructions the width allows. The functions below are
+//! generic over [`Float`] (and [`Lanes`]), which both types implement with the same IEEE
+//! operation on every lane; the FMUs, the C API and the native runner compute the same
+//! numbers whatever the type, the width or the CPU.
 //!
 //! The functions are plain polynomials (no tables, no branches: special values by selects):
 //!
@@ -1137,6 +1142,164 @@ mod tests {
                 (c1.0[0] - c2.0[0]).abs() <= 1e-19 + f64::EPSILON * c2.0[0].abs(),
                 "cos {d:?}"
             );
+        }
+    }
+
+    /// Every operation and function on [`avx::F64x4`] gives `V<4>`'s bits (NaN for NaN),
+    /// over special values (±0, ±∞, NaN, subnormals, the largest doubles, the functions'
+    /// clamps) and random arguments of several magnitudes.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn f64x4_is_v4_bit_for_bit() {
+        use avx::F64x4;
+        if !cpu_has_avx2_and_fma() {
+            eprintln!("no AVX2 and FMA on this CPU: F64x4 is never used");
+            return;
+        }
+        let mut x = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.5,
+            2.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            -f64::NAN,
+            f64::MIN_POSITIVE,
+            5e-324,
+            -1e-310,
+            f64::MAX,
+            f64::MIN,
+            700.0,
+            -745.5,
+            709.9,
+            -46.0,
+            40.5,
+            1e300,
+            std::f64::consts::SQRT_2,
+            0.015,
+            -0.09,
+        ];
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        for (lo, hi) in [(-1.0, 1.0), (-20.0, 20.0), (-800.0, 800.0), (0.0, 1e-300)] {
+            for _ in 0..400 {
+                x.push(rng.range(lo, hi));
+            }
+        }
+        let same = |got: V<4>, want: V<4>, what: &str, a: V<4>| {
+            for k in 0..4 {
+                let (g, w) = (got.0[k], want.0[k]);
+                assert!(
+                    g.to_bits() == w.to_bits() || (g.is_nan() && w.is_nan()),
+                    "{what}({:e}): F64x4 {g:e}, V<4> {w:e}",
+                    a.0[k]
+                );
+            }
+        };
+        let mask = |got: M<4>, want: M<4>, what: &str| assert_eq!(got.0, want.0, "{what}");
+        let n = x.len();
+        for i in 0..n {
+            let v = |o: usize| V(std::array::from_fn(|k| x[(i + o + 7 * k) % n]));
+            let (a, b, c) = (v(0), v(1), v(2));
+            let (fa, fb, fc) = (F64x4::load(a), F64x4::load(b), F64x4::load(c));
+            same((fa + fb).store(), a + b, "add", a);
+            same((fa - fb).store(), a - b, "sub", a);
+            same((fa * fb).store(), a * b, "mul", a);
+            same((fa / fb).store(), a / b, "div", a);
+            same((fa * 0.3).store(), a * 0.3, "mul f64", a);
+            same((-fa).store(), -a, "neg", a);
+            same(fa.mul_add(fb, fc).store(), a.mul_add(b, c), "mul_add", a);
+            same(Float::abs(fa).store(), a.abs(), "abs", a);
+            same(
+                Float::copysign(fa, fb).store(),
+                a.copysign(b),
+                "copysign",
+                a,
+            );
+            same(Float::sqrt(fa).store(), a.sqrt(), "sqrt", a);
+            same(
+                Float::at_least(fa, 0.3).store(),
+                a.at_least(0.3),
+                "at_least",
+                a,
+            );
+            same(
+                Float::at_most(fa, -0.2).store(),
+                a.at_most(-0.2),
+                "at_most",
+                a,
+            );
+            same(Float::signum(fa).store(), a.signum(), "signum", a);
+            mask(F64x4::store_mask(Float::lt(fa, fb)), a.lt(b), "lt");
+            mask(F64x4::store_mask(Float::le(fa, fb)), a.le(b), "le");
+            mask(F64x4::store_mask(Float::gt(fa, fb)), a.gt(b), "gt");
+            mask(F64x4::store_mask(Float::ge(fa, fb)), a.ge(b), "ge");
+            mask(F64x4::store_mask(Float::eq(fa, fa)), a.eq(a), "eq");
+            mask(F64x4::store_mask(Float::ne(fa, fa)), a.ne(a), "ne");
+            let (m, fm) = (a.lt(b) | !b.ge(c), Float::lt(fa, fb) | !Float::ge(fb, fc));
+            mask(F64x4::store_mask(fm), m, "or, not");
+            mask(
+                F64x4::store_mask(fm & Float::le(fa, fc)),
+                m & a.le(c),
+                "and",
+            );
+            assert_eq!(Mask::all(fm), m.all(), "all");
+            assert_eq!(Mask::any(fm), m.any(), "any");
+            same(
+                F64x4::select(fm, fa, fb).store(),
+                V::select(m, a, b),
+                "select",
+                a,
+            );
+            same(fa.shl52().store(), a.shl52(), "shl52", a);
+            same(
+                fa.exponent_field().store(),
+                a.exponent_field(),
+                "exponent_field",
+                a,
+            );
+            same(
+                fa.mantissa_field().store(),
+                a.mantissa_field(),
+                "mantissa_field",
+                a,
+            );
+            same(exp(fa).store(), exp(a), "exp", a);
+            same(expm1(fa).store(), expm1(a), "expm1", a);
+            same(ln(fa).store(), ln(a), "ln", a);
+            same(ln_normal(fa).store(), ln_normal(a), "ln_normal", a);
+            same(tanh(fa).store(), tanh(a), "tanh", a);
+            let ((t, e), (wt, we)) = (tanh_and_exp2(fa), tanh_and_exp2(a));
+            same(t.store(), wt, "tanh_and_exp2 (tanh)", a);
+            same(e.store(), we, "tanh_and_exp2 (e^-2|x|)", a);
+            let u = a.abs().at_most(1.0);
+            same(
+                ln_1p_unit(F64x4::load(u)).store(),
+                ln_1p_unit(u),
+                "ln_1p_unit",
+                u,
+            );
+            let y = b.clamp(-3.0, 3.0);
+            same(
+                pow_pos(Float::abs(fa), F64x4::load(y)).store(),
+                pow_pos(a.abs(), y),
+                "pow_pos",
+                a,
+            );
+            let d = a.clamp(-0.1, 0.1);
+            let (sa, ca) = (b.map(f64::sin), b.map(f64::cos));
+            let fd = F64x4::load(d);
+            let (fs, fcs) = (F64x4::load(sa), F64x4::load(ca));
+            let (s1, c1) = sin_cos_near(fs, fcs, fd);
+            let (s2, c2) = sin_cos_near(sa, ca, d);
+            same(s1.store(), s2, "sin_cos_near (sin)", d);
+            same(c1.store(), c2, "sin_cos_near (cos)", d);
+            let (s1, c1) = sin_cos_tight(fs, fcs, fd);
+            let (s2, c2) = sin_cos_tight(sa, ca, d);
+            same(s1.store(), s2, "sin_cos_tight (sin)", d);
+            same(c1.store(), c2, "sin_cos_tight (cos)", d);
         }
     }
 }
