@@ -101,8 +101,8 @@ fn run_lanes(
     run_lanes_generic::<LANES, V<LANES>>(cases, duration, h)
 }
 
-/// [`run_lanes`] with AVX2: the channels on one AVX register a channel
-/// ([`crate::core::fastmath::avx::F64x4`]).
+/// [`run_lanes`] with AVX2: the channels and the plants on AVX registers, one a quantity
+/// across the cases ([`crate::core::fastmath::avx::F64x4`]).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 fn run_lanes_avx2(

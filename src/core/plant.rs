@@ -664,12 +664,15 @@ fn advance_one_avx2(
 }
 
 /// A row of four doubles for [`advance_rows`]: [`V<4>`], or one AVX register
-/// ([`fastmath::avx::F64x4`]) in the AVX2 version. LLVM packs `V<4>`'s lanes as it sees fit (for these
-/// rows, mostly two to an `xmm` register and one alone); the register type keeps them
-/// four to a `ymm`.
+/// ([`fastmath::avx::F64x4`]) in the AVX2 version. LLVM packs `V<4>`'s lanes as it sees fit
+/// (for these rows, mostly two to an `xmm` register and one alone); the register type keeps
+/// them four to a `ymm`.
 trait Row: Lanes<4> {
     /// Whether |lane| ≤ `lim` on all four lanes (false on NaN).
-    fn abs_le_all(self, lim: f64) -> bool;
+    #[inline(always)]
+    fn abs_le_all(self, lim: f64) -> bool {
+        Float::abs(self).le(Self::splat(lim)).all()
+    }
     /// The factors of the gyroscopic terms of eq. (1) from the rates (φ̇, θ̇, ψ̇, ·):
     /// (θ̇, φ̇, φ̇, 0) and (ψ̇, ψ̇, θ̇, 0).
     fn gyro_factors(self) -> (Self, Self);
@@ -681,10 +684,6 @@ trait Row: Lanes<4> {
 
 impl Row for V<4> {
     #[inline(always)]
-    fn abs_le_all(self, lim: f64) -> bool {
-        self.abs().le(V::splat(lim)).all()
-    }
-    #[inline(always)]
     fn gyro_factors(self) -> (Self, Self) {
         let [dphi, dth, dpsi, _] = self.0;
         (V([dth, dphi, dphi, 0.0]), V([dpsi, dpsi, dth, 0.0]))
@@ -693,10 +692,6 @@ impl Row for V<4> {
 
 #[cfg(target_arch = "x86_64")]
 impl Row for fastmath::avx::F64x4 {
-    #[inline(always)]
-    fn abs_le_all(self, lim: f64) -> bool {
-        self.abs().le(Self::splat(lim)).all()
-    }
     #[inline(always)]
     fn gyro_factors(self) -> (Self, Self) {
         // lanes (1, 0, 0, ·) and (2, 2, 1, ·)
