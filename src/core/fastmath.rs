@@ -78,8 +78,8 @@ pub(crate) fn force_avx2(on: bool) {
 #[repr(transparent)]
 pub struct V<const N: usize>(pub [f64; N]);
 
-/// The arithmetic of the polynomials: [`V<N>`], and the plant's one-register rows in its
-/// AVX2 version. Each operation is the same IEEE operation on every lane.
+/// The arithmetic of the polynomials (all that [`sin_cos_near`] and [`sin_cos_tight`] need):
+/// [`V<N>`] and [`avx::F64x4`], each operation the same IEEE operation on every lane.
 pub trait Simd: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> {
     /// `x` on every lane.
     fn splat(x: f64) -> Self;
@@ -453,11 +453,6 @@ impl<const N: usize> V<N> {
         }
         V::from_bits(r)
     }
-    /// `f64::clamp` lane by lane (NaN stays NaN).
-    #[inline(always)]
-    pub fn clamp(self, lo: f64, hi: f64) -> Self {
-        self.at_least(lo).at_most(hi)
-    }
     /// `if x < lo { lo } else { x }` lane by lane (NaN stays NaN; one `maxpd`).
     #[inline(always)]
     pub fn at_least(self, lo: f64) -> Self {
@@ -477,16 +472,6 @@ impl<const N: usize> V<N> {
             r[i] = if x > hi { hi } else { x };
         }
         V(r)
-    }
-    /// `f64::signum` lane by lane (±1 for ±0, NaN for NaN).
-    #[inline(always)]
-    pub fn signum(self) -> Self {
-        V::splat(1.0).copysign(self).nan_from(self)
-    }
-    /// NaN wherever `x` is NaN.
-    #[inline(always)]
-    fn nan_from(self, x: V<N>) -> Self {
-        V::select(x.ne(x), x, self)
     }
     compare!(lt, <);
     compare!(le, <=);

@@ -239,34 +239,28 @@ pub fn channels_on<const N: usize, T: Lanes<N>>(
     p: &LaneParams<N>,
     x: &LaneInputs<N>,
 ) -> LaneEval<N> {
-    // `ld` is a function, not a closure: a closure is compiled without the AVX2 version's
-    // features
     let zero = T::splat(0.0);
     let one = T::splat(1.0);
-    let [b0, b1, b2]: [T; 3] = [
-        ld::<N, T>(x.beta[0]),
-        ld::<N, T>(x.beta[1]),
-        ld::<N, T>(x.beta[2]),
+    let [b0, b1, b2] = [T::load(x.beta[0]), T::load(x.beta[1]), T::load(x.beta[2])];
+    let (x1, x2, e1_0) = (T::load(x.x1), T::load(x.x2), T::load(x.e1_0));
+    let desired = [
+        T::load(x.desired[0]),
+        T::load(x.desired[1]),
+        T::load(x.desired[2]),
     ];
-    let (x1, x2, e1_0): (T, T, T) = (ld::<N, T>(x.x1), ld::<N, T>(x.x2), ld::<N, T>(x.e1_0));
-    let desired: [T; 3] = [
-        ld::<N, T>(x.desired[0]),
-        ld::<N, T>(x.desired[1]),
-        ld::<N, T>(x.desired[2]),
-    ];
-    let rho_c: T = ld::<N, T>(x.rho_c);
-    let xi: T = ld::<N, T>(x.xi);
+    let rho_c = T::load(x.rho_c);
+    let xi = T::load(x.xi);
     let e1 = x1 - desired[0];
     let de1 = x2 - desired[1];
     // Eq. (6).
     let e_n = e1 - e1_0 * b0;
     let de_n = de1 - e1_0 * b1;
     // Eq. (8) with the floor.
-    let span = ld::<N, T>(p.rho_0) - ld::<N, T>(p.rho_inf);
-    let rho = span * b0 + ld::<N, T>(p.rho_inf) + rho_c;
+    let span = T::load(p.rho_0) - T::load(p.rho_inf);
+    let rho = span * b0 + T::load(p.rho_inf) + rho_c;
     let d_rho_nom = span * b1;
     let dd_rho_nom = span * b2;
-    let floor: T = ld::<N, T>(p.floor);
+    let floor = T::load(p.floor);
     let floored = T::load_mask(p.floor_on) & rho.lt(floor);
     let rho = T::select(floored, floor, rho);
     let raw = e_n / rho;
@@ -279,7 +273,7 @@ pub fn channels_on<const N: usize, T: Lanes<N>>(
     };
     let excess = (b.clamp(-super::envelope::B_SAT, super::envelope::B_SAT) - b).abs();
     let inv_den = one / den;
-    let k = ld::<N, T>(p.c_2) * inv_den * excess;
+    let k = T::load(p.c_2) * inv_den * excess;
     let up = e_n.gt(zero) & de_n.gt(d_rho_nom);
     let down = e_n.lt(zero) & de_n.lt(-d_rho_nom);
     let rc1 = T::select(
@@ -287,7 +281,7 @@ pub fn channels_on<const N: usize, T: Lanes<N>>(
         k * (de_n - d_rho_nom),
         T::select(down, k * (-d_rho_nom - de_n), zero),
     );
-    let kappa = ld::<N, T>(p.c_1) * inv_den;
+    let kappa = T::load(p.c_1) * inv_den;
     // The guard of ρ_c (a branchy rule, per lane with the scalar function).
     let (kappa, rc1) = match p.rho_c_guard {
         RhoCGuard::Unguarded => (kappa, rc1),
@@ -319,18 +313,18 @@ pub fn channels_on<const N: usize, T: Lanes<N>>(
     let de_rho = a * (de_n - c);
     let dc = (de_n * dr + e_n * ddr) * inv_rho - e_n * dr * dr * (inv_rho * inv_rho);
     // Eq. (24) and the surface (25).
-    let eta: T = ld::<N, T>(p.eta);
-    let ratio: T = ld::<N, T>(p.ratio);
-    let k_s1: T = ld::<N, T>(p.k_s1);
-    let k_s3: T = ld::<N, T>(p.k_s3);
-    let k_s4: T = ld::<N, T>(p.k_s4);
+    let eta = T::load(p.eta);
+    let ratio = T::load(p.ratio);
+    let k_s1 = T::load(p.k_s1);
+    let k_s3 = T::load(p.k_s3);
+    let k_s4 = T::load(p.k_s4);
     let e2 = de_n - c + eta * e_rho;
     let ae = e_rho.abs();
     let w_abs = fm::pow_pos(ae, ratio);
     let w = e_rho.signum() * w_abs;
     let th3 = fm::tanh(k_s3 * e_rho);
     let (tanh_w, e2w) = fm::tanh_and_exp2(w);
-    let ln_cosh = ld::<N, T>(p.ln_k_s2) + w.abs() + fm::ln_1p_unit(e2w) - std::f64::consts::LN_2;
+    let ln_cosh = T::load(p.ln_k_s2) + w.abs() + fm::ln_1p_unit(e2w) - std::f64::consts::LN_2;
     let terminal = T::select(e_rho.eq(zero), zero, tanh_w * ratio * (w_abs / ae) * th3);
     let gamma = k_s1 * ln_cosh * th3;
     let slope = k_s1 * (terminal + ln_cosh * k_s3 * (one - th3 * th3));
@@ -341,20 +335,20 @@ pub fn channels_on<const N: usize, T: Lanes<N>>(
         RbfInput::TrackingError => [e1, de1],
         RbfInput::TransformedError => [e_rho, de_rho],
     };
-    let th = fm::tanh(ld::<N, T>(p.mu) * s);
+    let th = fm::tanh(T::load(p.mu) * s);
     let hidden = rbf_hidden(p, xr);
-    let sigma1: T = ld::<N, T>(p.sigma1);
+    let sigma1 = T::load(p.sigma1);
     let mut wh = zero;
     let mut d_w_hat = [V::splat(0.0); MAX_NODES];
     #[allow(clippy::needless_range_loop)]
     for j in 0..p.nodes {
         let h = hidden[j];
-        let w_hat: T = ld::<N, T>(x.w_hat[j]);
+        let w_hat = T::load(x.w_hat[j]);
         wh += w_hat * h;
         d_w_hat[j] = (sigma1 * (s * h - w_hat)).store();
     }
-    let lambda_hat: T = ld::<N, T>(x.lambda_hat);
-    let d_lambda_hat = ld::<N, T>(p.sigma2) * (s * th - lambda_hat);
+    let lambda_hat = T::load(x.lambda_hat);
+    let d_lambda_hat = T::load(p.sigma2) * (s * th - lambda_hat);
     let d_hat = wh + lambda_hat * th;
     // Reaching law (20)–(21).
     let sgn = T::select(s.gt(zero), one, T::select(s.lt(zero), T::splat(-1.0), zero));
@@ -362,24 +356,24 @@ pub fn channels_on<const N: usize, T: Lanes<N>>(
     let ln_s = fm::ln(abs_s);
     let s_gamma = match p.gamma_halves {
         Some(k) => half_integer_pow(abs_s, k),
-        None => fm::exp(ld::<N, T>(p.gamma) * ln_s),
+        None => fm::exp(T::load(p.gamma) * ln_s),
     };
-    let delta: T = ld::<N, T>(p.delta);
-    let r = delta + (one - delta) * fm::exp(-ld::<N, T>(p.epsilon) * s_gamma);
-    let linear = ld::<N, T>(p.l_over_n_pow) * r;
-    let n: T = ld::<N, T>(p.n);
+    let delta = T::load(p.delta);
+    let r = delta + (one - delta) * fm::exp(-T::load(p.epsilon) * s_gamma);
+    let linear = T::load(p.l_over_n_pow) * r;
+    let n = T::load(p.n);
     let chi_in = match p.chi {
-        ChiForm::Printed => fm::exp(ld::<N, T>(p.k_chi) * ln_s) / n,
-        ChiForm::Continuous => fm::exp(ld::<N, T>(p.k_chi) * (ln_s - ld::<N, T>(p.ln_n))),
+        ChiForm::Printed => fm::exp(T::load(p.k_chi) * ln_s) / n,
+        ChiForm::Continuous => fm::exp(T::load(p.k_chi) * (ln_s - T::load(p.ln_n))),
     };
     let chi = T::select(abs_s.ge(n), one, chi_in);
-    let s1_dot = -linear * s - ld::<N, T>(p.v) / r * chi * sgn;
+    let s1_dot = -linear * s - T::load(p.v) / r * chi * sgn;
     // Control law (30).
-    let u = (-a * e_rho - d_gamma - ld::<N, T>(x.f) - d_hat + desired[2] + e1_0 * b2 + dc
+    let u = (-a * e_rho - d_gamma - T::load(x.f) - d_hat + desired[2] + e1_0 * b2 + dc
         - eta * de_rho
-        + k_s4 * ld::<N, T>(p.k_xi) * xi
+        + k_s4 * T::load(p.k_xi) * xi
         + s1_dot)
-        * ld::<N, T>(p.inv_g);
+        * T::load(p.inv_g);
     LaneEval {
         u: u.store(),
         e1: e1.store(),
@@ -396,12 +390,6 @@ pub fn channels_on<const N: usize, T: Lanes<N>>(
     }
 }
 
-/// `T::load`, as a function (see [`channels_on`]).
-#[inline(always)]
-fn ld<const N: usize, T: Lanes<N>>(v: V<N>) -> T {
-    T::load(v)
-}
-
 /// The hidden layer of eq. (15), `h_j = exp(−|x − c_j|²/(2 width²))` with `c_j = c_0 + jΔ` on
 /// both inputs. Where [`recurrence`] holds, from two exponentials: the exponents differ by
 /// `E_j − E_{j−1} = Δ(a + b)/width² − Δ²(2j − 1)/width²` (a, b: the inputs less `c_0`), so
@@ -414,12 +402,13 @@ fn ld<const N: usize, T: Lanes<N>>(v: V<N>) -> T {
 #[inline(always)]
 #[allow(clippy::needless_range_loop)] // index loops are what LLVM packs most reliably
 fn rbf_hidden<const N: usize, T: Lanes<N>>(p: &LaneParams<N>, xr: [T; 2]) -> [T; MAX_NODES] {
-    // a function, not a closure (see `channels_on`)
+    // a function, not a closure: a closure is compiled without the AVX2 version's features,
+    // and the intrinsics in it stay calls
     #[inline(always)]
     fn exponent<const N: usize, T: Lanes<N>>(p: &LaneParams<N>, xr: [T; 2], j: usize) -> T {
-        let c: T = ld::<N, T>(p.centre[j]);
+        let c = T::load(p.centre[j]);
         let (u, v) = (xr[0] - c, xr[1] - c);
-        (u * u + v * v) * ld::<N, T>(p.neg_inv_w2)
+        (u * u + v * v) * T::load(p.neg_inv_w2)
     }
     let mut h = [T::splat(0.0); MAX_NODES];
     if !p.recurrence {
@@ -430,14 +419,14 @@ fn rbf_hidden<const N: usize, T: Lanes<N>>(p: &LaneParams<N>, xr: [T; 2]) -> [T;
     }
     let e0 = exponent(p, xr, 0);
     let last = exponent(p, xr, p.nodes - 1);
-    let c0: T = ld::<N, T>(p.centre[0]);
-    let y = ld::<N, T>(p.rbf_slope) * ((xr[0] - c0) + (xr[1] - c0));
+    let c0 = T::load(p.centre[0]);
+    let y = T::load(p.rbf_slope) * ((xr[0] - c0) + (xr[1] - c0));
     let lo = T::splat(-700.0);
     let ok = e0.ge(lo) & last.ge(lo) & y.abs().le(T::splat(600.0));
     h[0] = fm::exp(e0);
     let r = fm::exp(y);
     for j in 1..p.nodes {
-        h[j] = h[j - 1] * (r * ld::<N, T>(p.rbf_q[j]));
+        h[j] = h[j - 1] * (r * T::load(p.rbf_q[j]));
     }
     if !ok.all() {
         for j in 1..p.nodes {
