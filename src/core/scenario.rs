@@ -93,6 +93,25 @@ impl Trace {
         }
     }
 
+    /// Appends the sample at `t`: the plant state, the reference, the controller's output, the
+    /// applied input `sat(U)` over the step from `t` and the true disturbance at `t`.
+    pub fn push(
+        &mut self,
+        t: f64,
+        x: &QuadState,
+        r: &ReferenceSample,
+        o: &ControlOutput,
+        applied: &Command,
+        disturbance: f64,
+    ) {
+        self.t.push(t);
+        self.state.push(*x);
+        self.reference.push(*r);
+        self.output.push(*o);
+        self.applied.push(*applied);
+        self.disturbance.push(disturbance);
+    }
+
     /// Tracking error of axis `i` (x, y, z, φ, θ, ψ) at every sample ([`tracking_errors`]).
     pub fn error(&self, i: usize) -> Vec<f64> {
         (0..self.t.len())
@@ -106,7 +125,7 @@ impl Trace {
     }
 
     /// A [`SummaryBuilder`] fed every sample of the trace.
-    fn builder(&self, h: f64, metrics_until: f64) -> SummaryBuilder {
+    pub(crate) fn builder(&self, h: f64, metrics_until: f64) -> SummaryBuilder {
         let mut b = SummaryBuilder::new(h, metrics_until);
         for k in 0..self.t.len() {
             b.push(
@@ -243,12 +262,7 @@ fn run_loop<C: Controller>(
             };
             break;
         }
-        tr.t.push(t);
-        tr.state.push(x);
-        tr.reference.push(r);
-        tr.output.push(*y);
-        tr.applied.push(*plant.applied());
-        tr.disturbance.push(plant.disturbance());
+        tr.push(t, &x, &r, y, plant.applied(), plant.disturbance());
         ctrl.commit(t, h, &sample);
         observe(t, &ctrl);
         if let Err(e) = ctrl.check_state() {

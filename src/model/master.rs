@@ -343,12 +343,7 @@ fn run(spec: &CaseSpec, mut trace: Option<&mut Trace>) -> Result<Summary, String
         summary.push(t, &state, &r, &out);
         if let Some(tr) = trace.as_deref_mut() {
             let a: [f64; 4] = read_array(&mut plant, &vr_applied)?;
-            tr.t.push(t);
-            tr.state.push(state);
-            tr.reference.push(r);
-            tr.output.push(out);
-            tr.applied.push(Command::from_array(a));
-            tr.disturbance.push(d);
+            tr.push(t, &state, &r, &out, &Command::from_array(a), d);
         }
         if let Some(e) = [&mut ctl, &mut reference]
             .into_iter()
