@@ -19,9 +19,11 @@ Each contender is a long-lived worker process that speaks one line protocol on s
 Workers:
   rust   `cargo run --release --example loop_timer -- --serve` (examples/loop_timer.rs:
          `scenario::run`, full trace recorded, as the native runner does)
-  rust-batched  `... loop_timer -- --serve --batch L` (core::batch::run_batch of L cases in
-         lock-step, case 0 the same scenario, the others with the mass changed by up to
-         +-10 %; every case's full trace recorded); reported per case (time / L)
+  rust-batched  `... loop_timer -- --serve --batch L` (core::batch::run_batch_summaries of L
+         cases in lock-step, case 0 the same scenario, the others with the mass changed by up
+         to +-10 %; each case keeps its summary and last state, not its trace: what a
+         campaign reads, and what the numba port keeps); reported per case (time / L).
+         `loop_timer --batch L --traces` times core::batch::run_batch, every trace recorded
   numba  `PYTHON bench/numba_closed_loop.py --serve` (compiled at start, no disk cache)
   numpy  `PYTHON bench/numpy_closed_loop.py --serve`
 

@@ -7,13 +7,14 @@
 //! [`scenario::run`] computes for case k, operation for operation (the tests compare them).
 
 use super::cascade::LoopParams;
+use super::controller::ControlOutput;
 use super::controller::Controller;
 use super::fastmath::{Lanes, V};
 use super::plant::{advance_lanes, DisturbanceLanes, HeldLanes, Lanes12, Plant, PlantParams};
-use super::ppasmc::{lanes::LaneParams, Ppasmc, PpasmcParams};
+use super::ppasmc::{lanes::LaneParams, BatchFront, Ppasmc, PpasmcParams, Sample};
 use super::reference::Helix;
-use super::scenario::{self, sane_command, Outcome, Run, Scenario, Trace};
-use super::types::{Command, QuadState};
+use super::scenario::{self, sane_command, Outcome, Run, Scenario, Summary, SummaryBuilder, Trace};
+use super::types::{Command, QuadState, ReferenceSample};
 use super::ParamError;
 
 /// Cases per batch.
@@ -72,33 +73,167 @@ pub fn run_batch(
     duration: f64,
     control_step: f64,
 ) -> Vec<Result<Run, ParamError>> {
+    batched::<Trace>(cases, duration, control_step, duration)
+        .into_iter()
+        .map(|r| r.map(|(trace, outcome)| Run { trace, outcome }))
+        .collect()
+}
+
+/// A case of [`run_batch_summaries`]: what its run gives without its trace.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaseSummary {
+    /// [`Run::summary`] of the case's run, bit for bit.
+    pub summary: Summary,
+    /// The plant state at the last sample (the trace's last state); None if none was taken.
+    pub last_state: Option<QuadState>,
+}
+
+/// [`run_batch`] keeping of each case only what a campaign reads: its [`Summary`] with the
+/// table metrics over the samples before `metrics_until` (s), and its last sampled state. No
+/// trace is stored, so a batch allocates nothing per sample (four 20-s traces are 50 MB).
+pub fn run_batch_summaries(
+    cases: &[BatchCase],
+    duration: f64,
+    control_step: f64,
+    metrics_until: f64,
+) -> Vec<Result<CaseSummary, ParamError>> {
+    batched::<Summarized>(cases, duration, control_step, metrics_until)
+        .into_iter()
+        .zip(cases)
+        .map(|(r, c)| {
+            r.map(|(s, outcome)| CaseSummary {
+                summary: s
+                    .builder
+                    .finish(&c.scenario(duration, control_step), &outcome),
+                last_state: s.last_state,
+            })
+        })
+        .collect()
+}
+
+/// What a batch keeps of each case's samples.
+trait Record {
+    /// An empty record for a run of `steps` samples `h` apart (s).
+    fn new(steps: usize, h: f64, metrics_until: f64) -> Self
+    where
+        Self: Sized;
+    /// The sample at `t`, as [`Trace::push`] takes it.
+    fn record(
+        &mut self,
+        t: f64,
+        x: &QuadState,
+        r: &ReferenceSample,
+        o: &ControlOutput,
+        applied: &Command,
+        disturbance: f64,
+    );
+    /// The record of a single run's trace (a group that cannot share lanes).
+    fn of_trace(trace: Trace, h: f64, metrics_until: f64) -> Self
+    where
+        Self: Sized;
+}
+
+impl Record for Trace {
+    fn new(steps: usize, _: f64, _: f64) -> Self {
+        Trace::with_capacity(steps)
+    }
+    #[inline(always)]
+    fn record(
+        &mut self,
+        t: f64,
+        x: &QuadState,
+        r: &ReferenceSample,
+        o: &ControlOutput,
+        applied: &Command,
+        disturbance: f64,
+    ) {
+        self.push(t, x, r, o, applied, disturbance);
+    }
+    fn of_trace(trace: Trace, _: f64, _: f64) -> Self {
+        trace
+    }
+}
+
+/// The summary of the samples so far and the last sampled state.
+struct Summarized {
+    builder: SummaryBuilder,
+    last_state: Option<QuadState>,
+}
+
+impl Record for Summarized {
+    fn new(_: usize, h: f64, metrics_until: f64) -> Self {
+        Summarized {
+            builder: SummaryBuilder::new(h, metrics_until),
+            last_state: None,
+        }
+    }
+    #[inline(always)]
+    fn record(
+        &mut self,
+        t: f64,
+        x: &QuadState,
+        r: &ReferenceSample,
+        o: &ControlOutput,
+        _: &Command,
+        _: f64,
+    ) {
+        self.builder.push(t, x, r, o);
+        self.last_state = Some(*x);
+    }
+    fn of_trace(trace: Trace, h: f64, metrics_until: f64) -> Self {
+        Summarized {
+            builder: trace.builder(h, metrics_until),
+            last_state: trace.state.last().copied(),
+        }
+    }
+}
+
+/// Every case's record and outcome, [`LANES`] at a time (as [`run_batch`] describes).
+fn batched<R: Record>(
+    cases: &[BatchCase],
+    duration: f64,
+    h: f64,
+    metrics_until: f64,
+) -> Vec<Result<(R, Outcome), ParamError>> {
     let mut out = Vec::with_capacity(cases.len());
     for chunk in cases.chunks(LANES) {
+        let steps = chunk[0].scenario(duration, h).steps();
         let group: [BatchCase; LANES] = std::array::from_fn(|k| chunk[k.min(chunk.len() - 1)]);
-        match run_lanes(&group, duration, control_step) {
-            Some(runs) => out.extend(runs.into_iter().take(chunk.len())),
+        let mut records: [R; LANES] = std::array::from_fn(|_| R::new(steps, h, metrics_until));
+        let sinks = records.each_mut().map(|r| r as &mut dyn Record);
+        match run_lanes(&group, duration, h, sinks) {
+            Some(outcomes) => out.extend(
+                records
+                    .into_iter()
+                    .zip(outcomes)
+                    .map(|(r, o)| o.map(|o| (r, o)))
+                    .take(chunk.len()),
+            ),
             None => out.extend(chunk.iter().map(|c| {
-                let scn = c.scenario(duration, control_step);
-                scenario::run(&scn, Ppasmc::new(c.controller)?)
+                let scn = c.scenario(duration, h);
+                let run = scenario::run(&scn, Ppasmc::new(c.controller)?)?;
+                Ok((R::of_trace(run.trace, h, metrics_until), run.outcome))
             })),
         }
     }
     out
 }
 
-/// `N` cases in lock-step, or `None` if they cannot share lanes.
+/// `N` cases in lock-step, each recording its samples in its record, or `None` if they cannot
+/// share lanes.
 fn run_lanes(
     cases: &[BatchCase; LANES],
     duration: f64,
     h: f64,
-) -> Option<[Result<Run, ParamError>; LANES]> {
+    records: [&mut dyn Record; LANES],
+) -> Option<[Result<Outcome, ParamError>; LANES]> {
     #[cfg(target_arch = "x86_64")]
     if crate::core::fastmath::avx2() {
         // SAFETY: the CPU has AVX2 and FMA (`fastmath::avx2` checked both), the only features the
         // function is compiled for.
-        return unsafe { run_lanes_avx2(cases, duration, h) };
+        return unsafe { run_lanes_avx2(cases, duration, h, records) };
     }
-    run_lanes_generic::<LANES, V<LANES>>(cases, duration, h)
+    run_lanes_generic::<LANES, V<LANES>>(cases, duration, h, records)
 }
 
 /// [`run_lanes`] with AVX2: the channels and the plants on AVX registers, one a quantity
@@ -109,8 +244,9 @@ fn run_lanes_avx2(
     cases: &[BatchCase; LANES],
     duration: f64,
     h: f64,
-) -> Option<[Result<Run, ParamError>; LANES]> {
-    run_lanes_generic::<LANES, crate::core::fastmath::avx::F64x4>(cases, duration, h)
+    records: [&mut dyn Record; LANES],
+) -> Option<[Result<Outcome, ParamError>; LANES]> {
+    run_lanes_generic::<LANES, crate::core::fastmath::avx::F64x4>(cases, duration, h, records)
 }
 
 /// Why a lane stopped being advanced: a setup error, or its run ended.
@@ -125,7 +261,8 @@ fn run_lanes_generic<const N: usize, T: Lanes<N>>(
     cases: &[BatchCase; N],
     duration: f64,
     h: f64,
-) -> Option<[Result<Run, ParamError>; N]> {
+    records: [&mut dyn Record; N],
+) -> Option<[Result<Outcome, ParamError>; N]> {
     let scns: [Scenario; N] = std::array::from_fn(|k| cases[k].scenario(duration, h));
     // Setup as scenario::run does it, per case.
     let mut lane: [Lane; N] = std::array::from_fn(|_| Lane::Running);
@@ -180,27 +317,31 @@ fn run_lanes_generic<const N: usize, T: Lanes<N>>(
     let (mass, gravity, inertia) = (pp.map(|p| p.m), pp.map(|p| p.g), pp.map(|p| p.inertia));
 
     let steps = scns[0].steps();
-    let mut traces: [Trace; N] = std::array::from_fn(|_| Trace::with_capacity(steps));
     let mut outcomes: [Outcome; N] = std::array::from_fn(|_| Outcome::Completed);
     let mut t = 0.0;
-    let mut samples = Vec::with_capacity(N);
+    let mut fronts = BatchFront::unset();
+    let mut samples: [Sample; N] = std::array::from_fn(|_| Sample::unset());
     for _ in 0..steps {
         if !lane.iter().any(|l| matches!(l, Lane::Running)) {
             break;
         }
         let xs: [QuadState; N] = std::array::from_fn(|k| *plants[k].state());
         let rs = std::array::from_fn(|k| scns[k].reference.at(t));
-        let fronts =
-            Ppasmc::front_batch::<N, T>(std::array::from_fn(|k| &ctrls[k]), &lanes, t, &xs, &rs);
-        samples.clear();
+        Ppasmc::front_batch::<N, T>(
+            std::array::from_fn(|k| &ctrls[k]),
+            &lanes,
+            t,
+            &xs,
+            &rs,
+            &mut fronts,
+        );
         for k in 0..N {
+            // Assigned in place: a sample is 1.7 kB, and a move into a Vec copied it twice.
             let c = &ctrls[k];
-            let s = c.sample_from_front(&xs[k], t, &rs[k], fronts.front(k));
-            samples.push(if c.wants_reseed(&s) {
-                c.evaluate(t, &xs[k], &rs[k])
-            } else {
-                s
-            });
+            samples[k] = c.sample_from_front(&xs[k], t, &rs[k], fronts.front(k));
+            if c.wants_reseed(&samples[k]) {
+                samples[k] = c.evaluate(t, &xs[k], &rs[k]);
+            }
         }
         // The plant step: inputs checked per case, RK4 on lanes.
         let mut u = [Command::default(); N];
@@ -244,13 +385,14 @@ fn run_lanes_generic<const N: usize, T: Lanes<N>>(
                 lane[k] = Lane::Ended;
                 continue;
             }
-            let tr = &mut traces[k];
-            tr.t.push(t);
-            tr.state.push(xs[k]);
-            tr.reference.push(rs[k]);
-            tr.output.push(*Ppasmc::output_of(&samples[k]));
-            tr.applied.push(*plants[k].applied());
-            tr.disturbance.push(plants[k].disturbance());
+            records[k].record(
+                t,
+                &xs[k],
+                &rs[k],
+                Ppasmc::output_of(&samples[k]),
+                plants[k].applied(),
+                plants[k].disturbance(),
+            );
             ctrls[k].commit(t, h, &samples[k]);
             if let Err(e) = ctrls[k].check_state() {
                 outcomes[k] = Outcome::Stopped {
@@ -262,13 +404,12 @@ fn run_lanes_generic<const N: usize, T: Lanes<N>>(
         }
         t += h;
     }
-    let mut traces = traces.into_iter();
     let mut outcomes = outcomes.into_iter();
     Some(lane.map(|l| {
-        let (trace, outcome) = (traces.next().expect("N"), outcomes.next().expect("N"));
+        let outcome = outcomes.next().expect("N");
         match l {
             Lane::Failed(e) => Err(e),
-            _ => Ok(Run { trace, outcome }),
+            _ => Ok(outcome),
         }
     }))
 }
@@ -371,6 +512,47 @@ mod tests {
                 assert_eq!(run.trace.output, single.trace.output);
             }
         }
+    }
+
+    /// Without traces, each case's summary and last state are those of its traced run, bit for
+    /// bit: in lanes, in a group that runs one case at a time (mixed γ forms), for a case that
+    /// fails at setup and for one whose run stops; the metrics window is shorter than the run.
+    #[test]
+    fn summaries_are_the_traces_summaries() {
+        let (duration, h, until) = (1.0, 1e-3, 0.6);
+        let scn = Scenario {
+            duration,
+            ..Scenario::comparison()
+        };
+        let mut cases: Vec<BatchCase> = [1.0, 0.95, 1.05, 1.1, 0.9, 1.02, 1.0]
+            .iter()
+            .map(|f| {
+                let mut s = scn;
+                s.plant.m *= f;
+                BatchCase::of(&s, PpasmcParams::PAPER)
+            })
+            .collect();
+        cases[1].initial.rate = nalgebra::Vector3::new(300.0, -300.0, 300.0);
+        cases[5].controller.reaching_law.gamma = 1.25;
+        cases[6].plant.m = -1.0;
+        let traced = run_batch(&cases, duration, h);
+        let summarized = run_batch_summaries(&cases, duration, h, until);
+        assert!(
+            traced[1].as_ref().unwrap().trace.t.len() < scn.steps(),
+            "case 1 stops"
+        );
+        for (k, (run, sum)) in traced.iter().zip(&summarized).enumerate() {
+            match (run, sum) {
+                (Ok(run), Ok(sum)) => {
+                    let scn = cases[k].scenario(duration, h);
+                    assert_eq!(sum.summary, run.summary(&scn, until), "case {k}");
+                    assert_eq!(sum.last_state, run.trace.state.last().copied(), "case {k}");
+                }
+                (Err(a), Err(b)) => assert_eq!(a.name, b.name),
+                _ => panic!("case {k}: {run:?} / {sum:?}"),
+            }
+        }
+        assert!(summarized[6].is_err());
     }
 
     #[test]

@@ -200,6 +200,25 @@ pub struct LaneEval<const N: usize> {
 }
 
 impl<const N: usize> LaneEval<N> {
+    /// Every field 0 (a slot written before it is read).
+    pub(crate) const ZERO: Self = {
+        let z = V([0.0; N]);
+        LaneEval {
+            u: z,
+            e1: z,
+            s: z,
+            d_hat: z,
+            lower: z,
+            upper: z,
+            violated: M([0; N]),
+            d_rho_c: z,
+            rho_c1: z,
+            kappa: z,
+            d_w_hat: [z; MAX_NODES],
+            d_lambda_hat: z,
+        }
+    };
+
     /// Lane `k` as one channel's evaluation.
     #[inline(always)]
     pub(crate) fn lane(&self, k: usize) -> super::ChannelEval {

@@ -346,7 +346,7 @@ struct Start {
 
 /// What a sample saw, for [`FirstSample::ReseedOnJump`]: `x1`, `x2` of eq. (3) and the
 /// reference `[x_d, y_d, z_d, ψ_d]` with its rates.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 struct Seen {
     t: f64,
     x1: [f64; 6],
@@ -454,6 +454,24 @@ pub struct Sample {
     seen: Seen,
 }
 
+impl Sample {
+    /// A placeholder for a slot that is written before it is read (`core::batch`).
+    pub(crate) fn unset() -> Self {
+        Sample {
+            out: ControlOutput::default(),
+            e1_0: [0.0; 6],
+            raw_attitude: [0.0; 2],
+            channels: [ChannelEval::default(); 6],
+            d_xi: [0.0; 6],
+            xi_gain: [0.0; 6],
+            xi_limit: [f64::INFINITY; 6],
+            reseed: false,
+            saturated: [false; 6],
+            seen: Seen::default(),
+        }
+    }
+}
+
 /// The parts of a [`Sample`] that advance PPASMC's internal states in
 /// [`Controller::commit`]. [`Sample::splice`] commits a mix of two samples, block by block: the
 /// injection experiments of `examples/masters.rs` use it to find which state turns an
@@ -533,6 +551,22 @@ pub(crate) struct BatchFront<const N: usize> {
 }
 
 impl<const N: usize> BatchFront<N> {
+    /// Fronts that [`Ppasmc::front_batch`] overwrites.
+    pub(crate) fn unset() -> Self {
+        let attitude = cascade::AttitudeCommand {
+            phi_d: 0.0,
+            theta_d: 0.0,
+            u1: 0.0,
+            uz_floored: false,
+        };
+        BatchFront {
+            ev: [lanes::LaneEval::ZERO; 6],
+            att: [(attitude, Vector3::zeros()); N],
+            desired: [[[0.0; 3]; 6]; N],
+            e1_0: [[0.0; 6]; N],
+        }
+    }
+
     /// The front of lane `k`.
     #[inline(always)]
     pub(crate) fn front(&self, k: usize) -> FrontOut {
@@ -908,8 +942,8 @@ impl Ppasmc {
     }
 
     /// The fronts of `N` controllers at one sample, channel by channel on `N` lanes (the
-    /// batched runner, [`crate::core::batch`]): lane k computes what `ctrls[k]`'s own fast
-    /// path computes, operation for operation.
+    /// batched runner, [`crate::core::batch`]), written to `out`: lane k computes what
+    /// `ctrls[k]`'s own fast path computes, operation for operation.
     #[inline(always)]
     pub(crate) fn front_batch<const N: usize, T: crate::core::fastmath::Lanes<N>>(
         ctrls: [&Ppasmc; N],
@@ -917,7 +951,8 @@ impl Ppasmc {
         t: f64,
         xs: &[QuadState; N],
         rs: &[ReferenceSample; N],
-    ) -> BatchFront<N> {
+        out: &mut BatchFront<N>,
+    ) {
         use crate::core::fastmath::V;
         struct Pre {
             f: Vector6<f64>,
@@ -983,16 +1018,15 @@ impl Ppasmc {
             };
             lanes::channels_on::<N, T>(params, &inputs)
         }
-        let mut ev: [Option<lanes::LaneEval<N>>; 6] = [None; 6];
+        // Written in place: each channel's evaluation is 640 bytes at N = 4, and an array of
+        // Options returned by value cost several copies of it per step.
         for i in [0, 1, 2, 5] {
-            ev[i] = Some(channel::<N, T>(i, &pre, &ctrls, &params[i]));
+            out.ev[i] = channel::<N, T>(i, &pre, &ctrls, &params[i]);
         }
-        let mut att = [None; N];
         for k in 0..N {
             let c = ctrls[k];
             let lp = &c.params.loop_params;
-            let u = |i: usize| ev[i].map_or(0.0, |e| e.u.0[k]);
-            let u_pos = Vector3::new(u(0), u(1), u(2));
+            let u_pos = Vector3::new(out.ev[0].u.0[k], out.ev[1].u.0[k], out.ev[2].u.0[k]);
             let a = cascade::attitude_from_forces_fast(
                 &u_pos,
                 rs[k].psi[0],
@@ -1007,16 +1041,12 @@ impl Ppasmc {
                     p.e1_0[i] = p.x1[i] - p.desired[i][0];
                 }
             }
-            att[k] = Some((a, u_pos));
+            out.att[k] = (a, u_pos);
+            out.desired[k] = p.desired;
+            out.e1_0[k] = p.e1_0;
         }
         for i in [3, 4] {
-            ev[i] = Some(channel::<N, T>(i, &pre, &ctrls, &params[i]));
-        }
-        BatchFront {
-            ev: ev.map(|e| e.expect("both stages evaluate every channel")),
-            att: att.map(|a| a.expect("every lane has its attitude command")),
-            desired: std::array::from_fn(|k| pre[k].desired),
-            e1_0: std::array::from_fn(|k| pre[k].e1_0),
+            out.ev[i] = channel::<N, T>(i, &pre, &ctrls, &params[i]);
         }
     }
 
