@@ -641,14 +641,15 @@ impl Ppasmc {
             Check::bounded_state(&s.e1_0, || "e1(0)".into())?;
         }
         // Every sample: one branch-free pass first, the named checks only if it fails.
-        let out = |v: f64| v.is_nan() | (v.abs() > crate::core::error::STATE_BOUND);
-        let bad = self.channels.iter().fold(false, |b, c| {
+        // `|v| <= bound` is false for NaN: the same test as `is_nan || |v| > bound`.
+        let within = |v: f64| v.abs() <= crate::core::error::STATE_BOUND;
+        let ok = self.channels.iter().fold(true, |ok, c| {
             c.rbf.w_hat.iter().fold(
-                b | out(c.rho_c) | out(c.xi) | out(c.rbf.lambda_hat),
-                |b, &w| b | out(w),
+                ok & within(c.rho_c) & within(c.xi) & within(c.rbf.lambda_hat),
+                |ok, &w| ok & within(w),
             )
         });
-        if !bad {
+        if ok {
             return self.filters.check_state();
         }
         for (c, a) in self.channels.iter().zip(AXES) {
@@ -1259,6 +1260,39 @@ impl Controller for Ppasmc {
 mod tests {
     use super::*;
     use crate::core::types::ReferenceSample;
+
+    /// `check_state`'s branch-free pass refuses NaN, ±∞ and values beyond the bound in every
+    /// state it covers, and names the state; the bound itself passes.
+    #[test]
+    fn check_state_refuses_every_bad_value() {
+        let bound = crate::core::error::STATE_BOUND;
+        let set: [fn(&mut ChannelState, f64); 4] = [
+            |c, v| c.rho_c = v,
+            |c, v| c.xi = v,
+            |c, v| c.rbf.lambda_hat = v,
+            |c, v| c.rbf.w_hat[MAX_NODES - 1] = v,
+        ];
+        let names = ["rho_c_", "xi_", "lambda_hat_", "w_hat_"];
+        for (set, name) in set.iter().zip(names) {
+            for i in [0, 5] {
+                for v in [
+                    f64::NAN,
+                    f64::INFINITY,
+                    -f64::INFINITY,
+                    1.5 * bound,
+                    -1.5 * bound,
+                ] {
+                    let mut c = Ppasmc::new(PpasmcParams::default()).unwrap();
+                    set(&mut c.channels[i], v);
+                    let e = c.check_state().expect_err("refused");
+                    assert!(e.name.starts_with(name), "{v}: {}", e.name);
+                }
+                let mut c = Ppasmc::new(PpasmcParams::default()).unwrap();
+                set(&mut c.channels[i], -bound);
+                assert!(c.check_state().is_ok());
+            }
+        }
+    }
 
     /// Drives the x channel with a prescribed error far outside its envelope (hover
     /// reference at the origin, x(t) = 0 until 2 s, then 0.3 sin(4(t − 2)) m, ρ∞ = 0.05 m),
