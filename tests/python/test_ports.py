@@ -2,7 +2,9 @@
 compute what the Rust core computes: the PPASMC closed loop of the comparison scenario over a
 short horizon (2 s simulated, through the end of both beta transients), against
 `scenario::run` (examples/loop_timer.rs --metrics). Checked: the number of steps, RMSE/IAE of
-x, y, z, psi (relative, <= 1e-9) and the state at the last sample.
+x, y, z, psi (relative, <= 1e-9) and the state at the last sample. The batched worker of
+bench/compare.py (loop_timer --batch 4, with and without --traces) reports its case 0 as the
+single run, bit for bit.
 
 numba is a benchmark dependency (bench/requirements.txt); without it the numba test fails, it
 is not skipped. Its compiled code is cached on disk (QUADFMU_NUMBA_CACHE=1), so only the first
@@ -31,17 +33,32 @@ def load_port(name):
     return mod
 
 
-@pytest.fixture(scope="module")
-def rust():
+def loop_timer(*args):
     out = subprocess.run(
         ["cargo", "run", "--release", "--quiet", "--example", "loop_timer", "--",
-         "--duration", str(DURATION), "--metrics"],
+         "--duration", str(DURATION), *args, "--metrics"],
         cwd=ROOT, check=True, capture_output=True, text=True, env=os.environ.copy(),
     ).stdout
-    doc = json.loads(out.strip().splitlines()[-1])
+    return json.loads(out.strip().splitlines()[-1])
+
+
+@pytest.fixture(scope="module")
+def rust():
+    doc = loop_timer()
     assert doc["outcome"] == "Completed", doc["outcome"]
     assert doc["steps"] == round(DURATION / 1e-3)
     return doc
+
+
+@pytest.mark.parametrize("traces", [False, True])
+def test_batched_worker_reports_its_single_run(rust, traces):
+    """What bench/compare.py's batched worker reports for case 0 (the comparison scenario,
+    beside three cases of other masses) is the single run's, bit for bit, with and without
+    traces."""
+    doc = loop_timer("--batch", "4", *(["--traces"] if traces else []))
+    assert doc["name"] == "rust-batched"
+    for key in ("steps", "until", "rmse", "iae", "last_state", "outcome"):
+        assert doc[key] == rust[key], key
 
 
 def check_agrees(port, rust):
