@@ -7,8 +7,7 @@
 //! [`scenario::run`] computes for case k, operation for operation (the tests compare them).
 
 use super::cascade::LoopParams;
-use super::controller::ControlOutput;
-use super::controller::Controller;
+use super::controller::{ControlOutput, Controller};
 use super::fastmath::{Lanes, V};
 use super::plant::{advance_lanes, DisturbanceLanes, HeldLanes, Lanes12, Plant, PlantParams};
 use super::ppasmc::{lanes::LaneParams, BatchFront, Ppasmc, PpasmcParams, Sample};
@@ -73,6 +72,7 @@ pub fn run_batch(
     duration: f64,
     control_step: f64,
 ) -> Vec<Result<Run, ParamError>> {
+    // A trace keeps every sample: it has no metrics window.
     batched::<Trace>(cases, duration, control_step, duration)
         .into_iter()
         .map(|r| r.map(|(trace, outcome)| Run { trace, outcome }))
@@ -336,7 +336,7 @@ fn run_lanes_generic<const N: usize, T: Lanes<N>>(
             &mut fronts,
         );
         for k in 0..N {
-            // Assigned in place: a sample is 1.7 kB, and a move into a Vec copied it twice.
+            // Assigned in place: a sample is 1.7 kB, and moving it into a Vec copied it again.
             let c = &ctrls[k];
             samples[k] = c.sample_from_front(&xs[k], t, &rs[k], fronts.front(k));
             if c.wants_reseed(&samples[k]) {
