@@ -184,20 +184,21 @@ pub fn trace_from_columns(c: &Columns) -> Result<Trace, String> {
         for &(j, slot) in &outputs {
             slot.store(&mut o, row[j]);
         }
-        tr.t.push(row[t_col]);
-        tr.state.push(QuadState::from_array(&x));
-        tr.reference.push(ReferenceSample {
+        let reference = ReferenceSample {
             pos: Vector3::new(r[0], r[1], r[2]),
             vel: Vector3::new(r[4], r[5], r[6]),
             acc: Vector3::new(r[8], r[9], r[10]),
             psi: [r[3], r[7], r[11]],
-        });
-        tr.output.push(o);
-        tr.applied
-            .push(Command::from_array(std::array::from_fn(|i| {
-                get(applied_cols[i])
-            })));
-        tr.disturbance.push(get(applied_cols[4]));
+        };
+        let applied = Command::from_array(std::array::from_fn(|i| get(applied_cols[i])));
+        tr.push(
+            row[t_col],
+            &QuadState::from_array(&x),
+            &reference,
+            &o,
+            &applied,
+            get(applied_cols[4]),
+        );
     }
     Ok(tr)
 }
